@@ -1,0 +1,275 @@
+/*
+ * l1spline: local L1 C^k spline interpolation of large point sets.
+ *
+ * The method (see README.md, "Design"): for every point the five-point window
+ * around it is solved exactly for the derivative that minimises the L1 norm
+ * of the second derivative of the C1 cubic Hermite interpolant; iterating the
+ * method on the derivatives K times gives a C^K spline of degree 2K+1.
+ *
+ * Conventions used by every call below:
+ *  - Arrays are caller-owned, row-major `double`. A set of n points in R^d is
+ *    n x d: point i, coordinate c is at [i * d + c].
+ *  - Derivative output of a fit is K blocks of n x d, block j-1 holding D^j
+ *    (j = 1..K): D^j of point i, coordinate c is at [(j-1)*n*d + i*d + c].
+ *  - Every fallible call returns an l1s_status. On failure, outputs are
+ *    unspecified (but never written out of bounds) and, where a report is
+ *    passed, report->index names the first offending point (0-based).
+ *  - The library never prints, never aborts and never exits.
+ *  - Thread safety: every function is reentrant. A curve is immutable after
+ *    it is built, so any number of threads may evaluate one curve at once.
+ *    A stream must be used by one thread at a time.
+ */
+#ifndef L1SPLINE_L1SPLINE_H
+#define L1SPLINE_L1SPLINE_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define L1S_VERSION_MAJOR 0
+#define L1S_VERSION_MINOR 1
+#define L1S_VERSION_PATCH 0
+
+#if defined(L1S_BUILDING) && defined(__GNUC__)
+#define L1S_API __attribute__((visibility("default")))
+#else
+#define L1S_API
+#endif
+
+/* The library's version as "MAJOR.MINOR.PATCH". Static storage. */
+L1S_API const char *l1s_version_string(void);
+
+/* Highest supported derivative order K. */
+#define L1S_MAX_ORDER 16
+
+/* Status of every fallible call. */
+typedef enum l1s_status {
+    L1S_OK = 0,
+    L1S_ERR_NULL,           /* a required pointer argument is NULL */
+    L1S_ERR_TOO_FEW,        /* too few points (open: n >= 2; closed: 2 distinct) */
+    L1S_ERR_DIM,            /* dimension or column count is 0 */
+    L1S_ERR_ORDER,          /* order K outside 1..L1S_MAX_ORDER */
+    L1S_ERR_NOT_FINITE,     /* a NaN or an infinity in the input */
+    L1S_ERR_NOT_INCREASING, /* abscissae / parameters not strictly increasing */
+    L1S_ERR_DUPLICATE,      /* two consecutive equal points (parametric) */
+    L1S_ERR_PERIOD,         /* closed functional data: last row != first row */
+    L1S_ERR_OVERFLOW,       /* n * d * (K + 1) does not fit in size_t */
+    L1S_ERR_NOMEM,          /* an allocation failed */
+    L1S_ERR_DOMAIN,         /* evaluation outside [u_1, u_n] of an open curve */
+    L1S_ERR_ARG,            /* another argument is out of range */
+    L1S_ERR_CALLBACK,       /* a user callback returned non-zero */
+    L1S_ERR_STATE,          /* call not allowed in the object's state */
+    L1S_ERR_THREAD          /* a thread could not be created */
+} l1s_status;
+
+/* A short English sentence for a status (static storage, never NULL). */
+L1S_API const char *l1s_status_message(l1s_status status);
+
+/* How each window of a parametric curve is oriented before the univariate
+ * method runs per coordinate. */
+typedef enum l1s_frame {
+    L1S_FRAME_LOCAL = 0, /* orthonormal frame of the window's own points
+                            (rotation invariant; README "Design") */
+    L1S_FRAME_AXES = 1   /* the raw axes: the paper's coordinate-wise method */
+} l1s_frame;
+
+/* Which engine computes the derivatives. All give bit-identical results. */
+typedef enum l1s_engine {
+    L1S_ENGINE_AUTO = 0,    /* batch when built with OpenMP, else serial */
+    L1S_ENGINE_SERIAL = 1,  /* the single-threaded reference */
+    L1S_ENGINE_BATCH = 2,   /* OpenMP team over chunks of windows */
+    L1S_ENGINE_PIPELINE = 3 /* pthread pipeline, one stage per order */
+} l1s_engine;
+
+/* Options of a fit. Always initialise with l1s_options_init, then change the
+ * fields you need: fields may be added at the end in later versions. */
+typedef struct l1s_options {
+    size_t struct_size;   /* sizeof(l1s_options); set by l1s_options_init */
+    int order;            /* K >= 1: derivatives D^1..D^K (default 1) */
+    int closed;           /* non-zero: closed curve / periodic data (default 0) */
+    l1s_frame frame;      /* parametric only (default L1S_FRAME_LOCAL) */
+    int drop_duplicates;  /* parametric: drop repeated consecutive points
+                             instead of failing with L1S_ERR_DUPLICATE */
+    l1s_engine engine;    /* default L1S_ENGINE_AUTO */
+    int threads;          /* worker threads; 0 = default (physical cores,
+                             or OMP_NUM_THREADS when set) */
+    size_t chunk;         /* windows per task; 0 = default */
+    int pin;              /* pipeline: pin workers to distinct cores */
+} l1s_options;
+
+/* Fills *options with the defaults documented above. NULL-safe. */
+L1S_API void l1s_options_init(l1s_options *options);
+
+/* What a fit tells back besides its status. */
+typedef struct l1s_report {
+    size_t index;   /* first offending point (0-based) on failure; else 0 */
+    size_t column;  /* offending coordinate / column where it applies */
+    size_t points;  /* rows written (n minus dropped points) */
+    size_t dropped; /* consecutive duplicates dropped (drop_duplicates) */
+} l1s_report;
+
+/*
+ * Functional data: abscissae x (n, strictly increasing) and values y (n x m,
+ * row-major, every column independent). Writes D^1..D^K of every column into
+ * deriv (K blocks of n x m; see the conventions above). With options->closed
+ * the data are one period: y's last row must equal its first (period
+ * x[n-1] - x[0]), and windows wrap around. options may be NULL (defaults);
+ * report may be NULL.
+ * Errors: L1S_ERR_NULL, _TOO_FEW (n < 2; closed: n < 3), _DIM (m == 0),
+ * _ORDER, _NOT_FINITE, _NOT_INCREASING, _PERIOD, _OVERFLOW, _NOMEM, _THREAD.
+ */
+L1S_API l1s_status l1s_fit_functional(size_t n, size_t m, const double *x,
+                                      const double *y,
+                                      const l1s_options *options,
+                                      double *deriv, l1s_report *report);
+
+/*
+ * Parametric curve through points (n x d). Parameters: u = NULL for chordal
+ * parameters (u_0 = 0, u_{i+1} - u_i = |P_{i+1} - P_i|), else the caller's n
+ * strictly increasing values. u_out (n, may be NULL) receives the parameters
+ * used; deriv receives D^1..D^K (K blocks of n x d). With drop_duplicates,
+ * report->points rows are written, compacted, and the blocks are of
+ * report->points x d. Closed curves: the closing segment joins the last point
+ * to the first; a last point equal to the first is the closing repeat: its
+ * row gets the first point's derivatives and u_out[n-1] is the period.
+ * Errors: as l1s_fit_functional, plus L1S_ERR_DUPLICATE (with the index of
+ * the second of the two equal points).
+ */
+L1S_API l1s_status l1s_fit_curve(size_t n, size_t d, const double *points,
+                                 const double *u, const l1s_options *options,
+                                 double *u_out, double *deriv,
+                                 l1s_report *report);
+
+/* ---------------------------------------------------------------------- */
+/* The spline object                                                       */
+
+/* An immutable piecewise polynomial of degree 2K+1 in R^d, Hermite on every
+ * segment [u_i, u_{i+1}] (and, closed, on the closing segment). */
+typedef struct l1s_curve l1s_curve;
+
+/* Fits points like l1s_fit_curve and builds the spline. *out receives a new
+ * curve (free with l1s_curve_free) or NULL on failure. */
+L1S_API l1s_status l1s_curve_fit(l1s_curve **out, size_t n, size_t d,
+                                 const double *points, const double *u,
+                                 const l1s_options *options,
+                                 l1s_report *report);
+
+/* Fits functional data like l1s_fit_functional and builds the spline
+ * x -> y (dimension m). */
+L1S_API l1s_status l1s_curve_fit_functional(l1s_curve **out, size_t n,
+                                            size_t m, const double *x,
+                                            const double *y,
+                                            const l1s_options *options,
+                                            l1s_report *report);
+
+/* Builds a curve from given Hermite data: n knots u (strictly increasing),
+ * derivs = K+1 blocks of n x d holding D^0 (the points) .. D^K. Closed: the
+ * closing segment runs from knot n-1 to knot 0 over [u[n-1], period_end]
+ * with period_end > u[n-1]; ignored when closed == 0. Data are copied. */
+L1S_API l1s_status l1s_curve_from_derivs(l1s_curve **out, size_t n, size_t d,
+                                         int order, int closed,
+                                         const double *u, double period_end,
+                                         const double *derivs);
+
+/* Frees a curve. NULL-safe. */
+L1S_API void l1s_curve_free(l1s_curve *curve);
+
+/* Accessors. knots: n distinct points; closed curves have n segments. */
+L1S_API size_t l1s_curve_knots(const l1s_curve *curve);
+L1S_API size_t l1s_curve_dim(const l1s_curve *curve);
+L1S_API int l1s_curve_order(const l1s_curve *curve);
+L1S_API int l1s_curve_closed(const l1s_curve *curve);
+/* Parameter domain [start, end]; closed: end = start + period. */
+L1S_API double l1s_curve_start(const l1s_curve *curve);
+L1S_API double l1s_curve_end(const l1s_curve *curve);
+/* The knots' parameters (n values), owned by the curve. */
+L1S_API const double *l1s_curve_params(const l1s_curve *curve);
+/* D^j at the knots (n x d, owned by the curve), j = 0..K; NULL otherwise. */
+L1S_API const double *l1s_curve_derivs(const l1s_curve *curve, int j);
+
+/*
+ * Evaluates position and derivatives 1..nderiv (nderiv <= 2K+1; those above
+ * K are the polynomial's own and are not continuous at knots) at count
+ * parameters t. out: count blocks of (nderiv + 1) x d: derivative j of
+ * coordinate c at t[k] is out[(k*(nderiv+1) + j)*d + c].
+ * Outside the domain: open curves fail with L1S_ERR_DOMAIN (bad_index, if
+ * not NULL, gets the first such k); closed curves wrap modulo the period.
+ * Safe to call from several threads on one curve.
+ */
+L1S_API l1s_status l1s_curve_eval(const l1s_curve *curve, size_t count,
+                                  const double *t, int nderiv, double *out,
+                                  size_t *bad_index);
+
+/* Curvature at count parameters: d = 2 signed (counter-clockwise positive),
+ * d = 1 zero, d >= 3 unsigned (Gram determinant). Where the tangent vanishes
+ * the curvature is reported as 0. Domain policy as l1s_curve_eval. */
+L1S_API l1s_status l1s_curve_curvature(const l1s_curve *curve, size_t count,
+                                       const double *t, double *kappa,
+                                       size_t *bad_index);
+
+/* Arc length between t0 <= t1 (both inside the domain; closed curves: t1 -
+ * t0 may exceed the period), adaptive Gauss-Legendre quadrature with a
+ * relative accuracy of 1e-12 or better. */
+L1S_API l1s_status l1s_curve_length(const l1s_curve *curve, double t0,
+                                    double t1, double *length);
+
+typedef enum l1s_sample_by {
+    L1S_BY_PARAM = 0,    /* uniform in the parameter */
+    L1S_BY_ARCLENGTH = 1 /* uniform in arc length */
+} l1s_sample_by;
+
+/* count >= 2 parameters from start to end inclusive (closed curves: end
+ * excluded, count >= 1), uniform in parameter or in arc length (relative
+ * arc-length accuracy 1e-10). */
+L1S_API l1s_status l1s_curve_sample(const l1s_curve *curve, size_t count,
+                                    l1s_sample_by by, double *t_out);
+
+/* ---------------------------------------------------------------------- */
+/* Streams                                                                 */
+
+/* Receives one finished point: its index (0-based, in order), parameter u
+ * and derivs = D^0..D^K ((K+1) x d). Return 0 to go on, non-zero to stop
+ * the stream with L1S_ERR_CALLBACK. Called from the thread that pushes or
+ * finishes, never concurrently. */
+typedef int (*l1s_point_fn)(void *user, size_t index, double u,
+                            const double *derivs);
+
+typedef struct l1s_stream l1s_stream;
+
+/* Creates a stream of open parametric points in R^d (chordal parameters,
+ * options->closed must be 0). A point is final once 2K further points have
+ * arrived; memory is bounded whatever the length of the stream. */
+L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d,
+                                     const l1s_options *options,
+                                     l1s_point_fn callback, void *user);
+
+/* Pushes count points (count x d). Finished points are delivered through
+ * the callback before the call returns or in later calls. After a failure
+ * every later call returns the same status. */
+L1S_API l1s_status l1s_stream_push(l1s_stream *stream, size_t count,
+                                   const double *points);
+
+/* Ends the input and delivers the remaining points. */
+L1S_API l1s_status l1s_stream_finish(l1s_stream *stream);
+
+/* Index of the offending point after a failure (0-based, counted over the
+ * whole stream), else the number of points pushed. */
+L1S_API size_t l1s_stream_error_index(const l1s_stream *stream);
+
+/* Frees a stream, joining its threads. NULL-safe. */
+L1S_API void l1s_stream_free(l1s_stream *stream);
+
+/* ---------------------------------------------------------------------- */
+/* Machine                                                                 */
+
+/* Default thread count: OMP_NUM_THREADS when set and valid, else the number
+ * of physical cores in the process's allowed cpuset (hwloc), at least 1. */
+L1S_API int l1s_default_threads(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* L1SPLINE_L1SPLINE_H */

@@ -1,0 +1,327 @@
+/*
+ * Fit front end: validation, duplicates, chordal parameters, closed curves,
+ * engine choice, and the serial reference engine.
+ */
+#include "fit.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine.h"
+#include "kernel.h"
+
+l1s_status l1s_engine_serial(const l1s_seq *s, int order, const double *p, double *deriv)
+{
+    size_t block = s->n * s->d;
+    double *work = malloc(L1S_KERNEL_WORK(s->d) * sizeof(double));
+    if (!work)
+        return L1S_ERR_NOMEM;
+    for (int j = 1; j <= order; j++) {
+        const double *in = j == 1 ? p : deriv + (size_t)(j - 2) * block;
+        l1s_order_step(s, in, deriv + (size_t)(j - 1) * block, 0, s->n, work);
+    }
+    free(work);
+    return L1S_OK;
+}
+
+/* A prepared problem: the sequence to run and how its rows map to output. */
+typedef struct prep {
+    l1s_seq seq;
+    const double *pts; /* D^0 of the knots: caller's array or owned copy */
+    double *owned_pts; /* compacted copy (drop_duplicates), or NULL */
+    double *owned_u;   /* chordal parameters when the caller gave no u_out */
+    size_t rows;       /* output rows: knots, plus the closing repeat row */
+    double period_end;
+    l1s_options opt;
+} prep;
+
+static void prep_free(prep *p)
+{
+    free(p->owned_pts);
+    free(p->owned_u);
+}
+
+static l1s_status fail(l1s_report *r, l1s_status st, size_t index, size_t column)
+{
+    if (r) {
+        r->index = index;
+        r->column = column;
+    }
+    return st;
+}
+
+static int rows_equal(const double *a, const double *b, size_t d)
+{
+    for (size_t c = 0; c < d; c++)
+        if (a[c] != b[c])
+            return 0;
+    return 1;
+}
+
+/* Common checks of sizes and options; copies the options (defaults if NULL,
+ * and for fields an older caller's struct does not have). */
+static l1s_status check_common(size_t n, size_t d, const double *values,
+                               const l1s_options *options, l1s_report *r, prep *p)
+{
+    memset(p, 0, sizeof *p);
+    l1s_options_init(&p->opt);
+    if (options) {
+        size_t size = options->struct_size;
+        if (size == 0 || size > sizeof p->opt)
+            size = sizeof p->opt;
+        memcpy(&p->opt, options, size);
+        p->opt.struct_size = sizeof p->opt;
+    }
+    if (!values)
+        return fail(r, L1S_ERR_NULL, 0, 0);
+    if (d == 0)
+        return fail(r, L1S_ERR_DIM, 0, 0);
+    if (p->opt.order < 1 || p->opt.order > L1S_MAX_ORDER)
+        return fail(r, L1S_ERR_ORDER, 0, 0);
+    if (p->opt.frame != L1S_FRAME_LOCAL && p->opt.frame != L1S_FRAME_AXES)
+        return fail(r, L1S_ERR_ARG, 0, 0);
+    if (p->opt.engine < L1S_ENGINE_AUTO || p->opt.engine > L1S_ENGINE_PIPELINE ||
+        p->opt.threads < 0)
+        return fail(r, L1S_ERR_ARG, 0, 0);
+    if (n < 2)
+        return fail(r, L1S_ERR_TOO_FEW, n, 0);
+    /* Output: (K + 1) blocks of n x d doubles must be addressable. */
+    size_t k1 = (size_t)p->opt.order + 1;
+    if (d > SIZE_MAX / n || n * d > SIZE_MAX / k1 / sizeof(double))
+        return fail(r, L1S_ERR_OVERFLOW, 0, 0);
+    for (size_t i = 0; i < n; i++)
+        for (size_t c = 0; c < d; c++)
+            if (!isfinite(values[i * d + c]))
+                return fail(r, L1S_ERR_NOT_FINITE, i, c);
+    return L1S_OK;
+}
+
+static l1s_status check_params(size_t n, const double *u, l1s_report *r)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(u[i]))
+            return fail(r, L1S_ERR_NOT_FINITE, i, 0);
+        if (i > 0 && !(u[i] > u[i - 1]))
+            return fail(r, L1S_ERR_NOT_INCREASING, i, 0);
+    }
+    return L1S_OK;
+}
+
+static l1s_status prepare_functional(size_t n, size_t m, const double *x, const double *y,
+                                     const l1s_options *options, l1s_report *r, prep *p)
+{
+    l1s_status st = check_common(n, m, y, options, r, p);
+    if (st != L1S_OK)
+        return st;
+    if (!x)
+        return fail(r, L1S_ERR_NULL, 0, 0);
+    if ((st = check_params(n, x, r)) != L1S_OK)
+        return st;
+    size_t knots = n;
+    if (p->opt.closed) {
+        /* GSL-style periodic data: the last row is the first, one period on. */
+        if (n < 3)
+            return fail(r, L1S_ERR_TOO_FEW, n, 0);
+        for (size_t c = 0; c < m; c++)
+            if (y[(n - 1) * m + c] != y[c])
+                return fail(r, L1S_ERR_PERIOD, n - 1, c);
+        knots = n - 1;
+    }
+    p->pts = y;
+    p->rows = n;
+    p->period_end = x[n - 1];
+    p->seq = (l1s_seq){knots, m, x, x[n - 1] - x[0], p->opt.closed != 0, L1S_FRAME_AXES};
+    return L1S_OK;
+}
+
+/* u_buf: n doubles for the chordal parameters, or NULL to allocate. */
+static l1s_status prepare_curve(size_t n, size_t d, const double *points, const double *u,
+                                const l1s_options *options, l1s_report *r, double *u_buf,
+                                prep *p)
+{
+    l1s_status st = check_common(n, d, points, options, r, p);
+    if (st != L1S_OK)
+        return st;
+    if (u && (st = check_params(n, u, r)) != L1S_OK)
+        return st;
+    size_t m = n;
+    const double *pts = points;
+    int chordal = u == NULL;
+    if (chordal) {
+        /* Chordal parameters need distinct consecutive points (du = 0). */
+        size_t dups = 0;
+        for (size_t i = 1; i < n; i++)
+            if (rows_equal(points + i * d, points + (i - 1) * d, d)) {
+                if (!p->opt.drop_duplicates)
+                    return fail(r, L1S_ERR_DUPLICATE, i, 0);
+                dups++;
+            }
+        if (dups) {
+            double *cp = malloc((n - dups) * d * sizeof(double));
+            if (!cp)
+                return fail(r, L1S_ERR_NOMEM, 0, 0);
+            m = 0;
+            for (size_t i = 0; i < n; i++)
+                if (i == 0 || !rows_equal(points + i * d, points + (i - 1) * d, d))
+                    memcpy(cp + (m++) * d, points + i * d, d * sizeof(double));
+            p->owned_pts = cp;
+            pts = cp;
+            if (r)
+                r->dropped = dups;
+        }
+        if (m < 2)
+            return fail(r, L1S_ERR_TOO_FEW, m, 0);
+        if (!u_buf) {
+            if (!(p->owned_u = malloc(m * sizeof(double))))
+                return fail(r, L1S_ERR_NOMEM, 0, 0);
+            u_buf = p->owned_u;
+        }
+        u_buf[0] = 0;
+        for (size_t i = 1; i < m; i++)
+            u_buf[i] = u_buf[i - 1] + l1s_chord(pts + (i - 1) * d, pts + i * d, d);
+        u = u_buf;
+    } else if (u_buf) {
+        memcpy(u_buf, u, n * sizeof(double));
+    }
+    size_t knots = m;
+    double period_end = u[m - 1];
+    if (p->opt.closed) {
+        if (rows_equal(pts + (m - 1) * d, pts, d)) {
+            knots = m - 1; /* the closing repeat */
+        } else if (chordal) {
+            period_end = u[m - 1] + l1s_chord(pts + (m - 1) * d, pts, d);
+        } else {
+            /* Caller's parameters: the closing repeat carries the period. */
+            return fail(r, L1S_ERR_PERIOD, n - 1, 0);
+        }
+        if (knots < 2)
+            return fail(r, L1S_ERR_TOO_FEW, knots, 0);
+    }
+    p->pts = pts;
+    p->rows = m;
+    p->period_end = period_end;
+    p->seq = (l1s_seq){knots, d, u, period_end - u[0], p->opt.closed != 0, p->opt.frame};
+    return L1S_OK;
+}
+
+static l1s_status run_engine(const prep *p, double *deriv)
+{
+    const l1s_seq *s = &p->seq;
+    int order = p->opt.order;
+    l1s_engine e = p->opt.engine;
+    if (e == L1S_ENGINE_SERIAL)
+        return l1s_engine_serial(s, order, p->pts, deriv);
+    int threads = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
+    size_t chunk = p->opt.chunk > 0 ? p->opt.chunk : L1S_DEFAULT_CHUNK;
+    if (e == L1S_ENGINE_PIPELINE)
+        return l1s_engine_pipeline(s, order, p->pts, deriv, threads, chunk, p->opt.pin);
+    return l1s_engine_batch(s, order, p->pts, deriv, threads, chunk);
+}
+
+/* The engine wrote K blocks of knots x d; spread them to blocks of rows x d
+ * (in place, last block first) and give the closing repeat row the first
+ * knot's derivatives. */
+static void spread_repeat(const prep *p, double *deriv)
+{
+    size_t knots = p->seq.n, rows = p->rows, d = p->seq.d;
+    if (rows == knots)
+        return;
+    for (int j = p->opt.order - 1; j >= 0; j--) {
+        double *src = deriv + (size_t)j * knots * d, *dst = deriv + (size_t)j * rows * d;
+        memmove(dst, src, knots * d * sizeof(double));
+        memcpy(dst + knots * d, dst, d * sizeof(double));
+    }
+}
+
+static void report_ok(l1s_report *r, size_t rows)
+{
+    if (r) {
+        r->index = 0;
+        r->column = 0;
+        r->points = rows;
+    }
+}
+
+static void report_init(l1s_report *r)
+{
+    if (r)
+        memset(r, 0, sizeof *r);
+}
+
+l1s_status l1s_fit_functional(size_t n, size_t m, const double *x, const double *y,
+                              const l1s_options *options, double *deriv, l1s_report *report)
+{
+    prep p;
+    report_init(report);
+    l1s_status st = prepare_functional(n, m, x, y, options, report, &p);
+    if (st == L1S_OK && !deriv)
+        st = fail(report, L1S_ERR_NULL, 0, 0);
+    if (st == L1S_OK && (st = run_engine(&p, deriv)) == L1S_OK) {
+        spread_repeat(&p, deriv);
+        report_ok(report, p.rows);
+    }
+    prep_free(&p);
+    return st;
+}
+
+l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const double *u,
+                         const l1s_options *options, double *u_out, double *deriv,
+                         l1s_report *report)
+{
+    prep p;
+    report_init(report);
+    l1s_status st = prepare_curve(n, d, points, u, options, report, u_out, &p);
+    if (st == L1S_OK && !deriv)
+        st = fail(report, L1S_ERR_NULL, 0, 0);
+    if (st == L1S_OK && (st = run_engine(&p, deriv)) == L1S_OK) {
+        spread_repeat(&p, deriv);
+        if (u_out && p.rows > p.seq.n)
+            u_out[p.rows - 1] = p.period_end;
+        report_ok(report, p.rows);
+    }
+    prep_free(&p);
+    return st;
+}
+
+l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
+                           const double *params, const l1s_options *options,
+                           l1s_report *report, size_t *knots, double **u_out, double **derivs,
+                           double *period_end)
+{
+    prep p;
+    report_init(report);
+    if (!knots || !u_out || !derivs || !period_end)
+        return fail(report, L1S_ERR_NULL, 0, 0);
+    *u_out = NULL;
+    *derivs = NULL;
+    l1s_status st = functional ? prepare_functional(n, d, params, values, options, report, &p)
+                               : prepare_curve(n, d, values, params, options, report, NULL, &p);
+    if (st != L1S_OK) {
+        prep_free(&p);
+        return st;
+    }
+    size_t m = p.seq.n, k1 = (size_t)p.opt.order + 1;
+    double *u = malloc(m * sizeof(double));
+    double *D = malloc(k1 * m * d * sizeof(double));
+    if (!u || !D) {
+        st = fail(report, L1S_ERR_NOMEM, 0, 0);
+    } else {
+        memcpy(u, p.seq.u, m * sizeof(double));
+        memcpy(D, p.pts, m * d * sizeof(double));
+        st = run_engine(&p, D + m * d);
+    }
+    if (st == L1S_OK) {
+        *knots = m;
+        *u_out = u;
+        *derivs = D;
+        *period_end = p.period_end;
+        report_ok(report, p.rows);
+    } else {
+        free(u);
+        free(D);
+    }
+    prep_free(&p);
+    return st;
+}

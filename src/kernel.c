@@ -1,0 +1,257 @@
+/*
+ * The per-window kernel (window-math.md section 6): a local orthonormal
+ * frame per window, the univariate window per frame coordinate, and the
+ * middle derivative rotated back; plus one order step over a sequence
+ * (section 5: interior windows, first and last two points, short and closed
+ * sequences).
+ */
+#include "kernel.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "window.h"
+
+double l1s_chord(const double *a, const double *b, size_t d)
+{
+    double s = 0;
+    for (size_t c = 0; c < d; c++) {
+        double t = b[c] - a[c];
+        s += t * t;
+    }
+    return sqrt(s);
+}
+
+static double dot(const double *a, const double *b, size_t d)
+{
+    double s = 0;
+    for (size_t c = 0; c < d; c++)
+        s += a[c] * b[c];
+    return s;
+}
+
+/*
+ * Gram-Schmidt (two passes, so the basis is orthonormal to rounding even
+ * when a residual is small) over the nw vectors in w, in order, into E.
+ * A vector whose residual is below 1e-10 of its own length lies in the span
+ * already and is skipped; a zero vector is skipped. Returns the basis size.
+ * Rotating or reflecting the data rotates or reflects every vector, hence
+ * the basis: the construction is equivariant.
+ */
+static int build_frame(size_t d, double *w, int nw, double *E)
+{
+    int k = 0;
+    int kmax = d < 4 ? (int)d : 4;
+    for (int i = 0; i < nw && k < kmax; i++) {
+        double *r = w + (size_t)i * d;
+        double n0 = sqrt(dot(r, r, d));
+        if (!(n0 > 0))
+            continue;
+        for (int pass = 0; pass < 2; pass++)
+            for (int j = 0; j < k; j++) {
+                const double *e = E + (size_t)j * d;
+                double p = dot(r, e, d);
+                for (size_t c = 0; c < d; c++)
+                    r[c] -= p * e[c];
+            }
+        double nr = sqrt(dot(r, r, d));
+        if (!(nr > 1e-10 * n0))
+            continue;
+        double *e = E + (size_t)k * d;
+        for (size_t c = 0; c < d; c++)
+            e[c] = r[c] / nr;
+        k++;
+    }
+    return k;
+}
+
+/* The window's frame vectors, symmetric (+-) under reversal of the points,
+ * so the frame of the reversed window is the same up to signs:
+ *   m = 5: v4 - v2, v4 + v2 - 2 v3, v5 - v1, v5 + v1 - 2 v3 (1-based)
+ *   m = 4: v3 - v2, v4 + v1 - v2 - v3, v4 - v1
+ *   m = 3: v3 - v1, v3 + v1 - 2 v2
+ * The first follows the tangent, the second the curvature direction. */
+static int frame_vectors(size_t m, size_t d, const double *const *v, double *w)
+{
+    double *a = w, *b = w + d, *c3 = w + 2 * d, *e = w + 3 * d;
+    for (size_t c = 0; c < d; c++) {
+        if (m == 5) {
+            a[c] = v[3][c] - v[1][c];
+            b[c] = (v[3][c] - v[2][c]) + (v[1][c] - v[2][c]);
+            c3[c] = v[4][c] - v[0][c];
+            e[c] = (v[4][c] - v[2][c]) + (v[0][c] - v[2][c]);
+        } else if (m == 4) {
+            a[c] = v[2][c] - v[1][c];
+            b[c] = (v[3][c] - v[2][c]) + (v[0][c] - v[1][c]);
+            c3[c] = v[3][c] - v[0][c];
+        } else {
+            a[c] = v[2][c] - v[0][c];
+            b[c] = (v[2][c] - v[1][c]) + (v[0][c] - v[1][c]);
+        }
+    }
+    return m == 5 ? 4 : m == 4 ? 3 : 2;
+}
+
+/* Slopes of the m points along direction e (or coordinate c if e is NULL). */
+static void slopes(size_t m, size_t d, const double *u, const double *const *v,
+                   const double *e, size_t coord, double *h)
+{
+    if (!e) {
+        for (size_t j = 0; j + 1 < m; j++)
+            h[j] = (v[j + 1][coord] - v[j][coord]) / (u[j + 1] - u[j]);
+        return;
+    }
+    /* Coordinates relative to a middle point keep cancellation small. */
+    const double *o = v[m / 2];
+    double z[5];
+    for (size_t j = 0; j < m; j++) {
+        double s = 0;
+        for (size_t c = 0; c < d; c++)
+            s += (v[j][c] - o[c]) * e[c];
+        z[j] = s;
+    }
+    for (size_t j = 0; j + 1 < m; j++)
+        h[j] = (z[j + 1] - z[j]) / (u[j + 1] - u[j]);
+}
+
+/* Solves the m-point problem for one coordinate: b[0..m-1]. */
+static void solve_coord(size_t m, const double *h, double *b, int mid_only)
+{
+    switch (m) {
+    case 5:
+        if (mid_only)
+            b[2] = l1s_window_b3(h[0], h[1], h[2], h[3]);
+        else
+            l1s_window5(h, b);
+        break;
+    case 4:
+        l1s_window4(h, b);
+        break;
+    case 3:
+        l1s_window3(h, b);
+        break;
+    default:
+        b[0] = b[1] = h[0];
+        break;
+    }
+}
+
+/*
+ * The shared core: m points (2..5), writes the derivative at point k to
+ * out[k] for every k with out[k] != NULL (mid_only: only out[m/2] is asked).
+ */
+static void solve_points(size_t m, size_t d, l1s_frame frame, const double *u,
+                         const double *const *v, double *const *out, int mid_only,
+                         double *work)
+{
+    double h[4], b[5];
+    if (frame == L1S_FRAME_AXES || d == 1 || m == 2) {
+        /* d = 1: the frame is +-1 and the method is odd, so axes are exact. */
+        for (size_t c = 0; c < d; c++) {
+            slopes(m, d, u, v, NULL, c, h);
+            solve_coord(m, h, b, mid_only);
+            for (size_t k = 0; k < m; k++)
+                if (out[k])
+                    out[k][c] = b[k];
+        }
+        return;
+    }
+    double *w = work, *E = work + 4 * d;
+    int nb = build_frame(d, w, frame_vectors(m, d, v, w), E);
+    for (size_t k = 0; k < m; k++)
+        if (out[k])
+            memset(out[k], 0, d * sizeof(double));
+    for (int f = 0; f < nb; f++) {
+        const double *e = E + (size_t)f * d;
+        slopes(m, d, u, v, e, 0, h);
+        solve_coord(m, h, b, mid_only);
+        for (size_t k = 0; k < m; k++)
+            if (out[k])
+                for (size_t c = 0; c < d; c++)
+                    out[k][c] += b[k] * e[c];
+    }
+}
+
+void l1s_kernel_window(size_t d, l1s_frame frame, const double u[5],
+                       const double *const v[5], double *mid, double *const ends[4],
+                       double *work)
+{
+    double *out[5] = {NULL, NULL, mid, NULL, NULL};
+    if (ends) {
+        out[0] = ends[0];
+        out[1] = ends[1];
+        out[3] = ends[2];
+        out[4] = ends[3];
+    }
+    solve_points(5, d, frame, u, v, out, ends == NULL, work);
+}
+
+void l1s_kernel_short(size_t m, size_t d, l1s_frame frame, const double *u,
+                      const double *const *v, double *const *out, double *work)
+{
+    solve_points(m, d, frame, u, v, out, 0, work);
+}
+
+/* Window of knot i of a closed sequence: indices and parameters wrap. */
+static void closed_window(const l1s_seq *s, const double *in, size_t i, double u5[5],
+                          const double *v5[5])
+{
+    size_t n = s->n;
+    for (int j = 0; j < 5; j++) {
+        long long q = (long long)i + j - 2, wraps = 0;
+        while (q < 0) {
+            q += (long long)n;
+            wraps--;
+        }
+        while (q >= (long long)n) {
+            q -= (long long)n;
+            wraps++;
+        }
+        u5[j] = s->u[q] + (double)wraps * s->period;
+        v5[j] = in + (size_t)q * s->d;
+    }
+}
+
+void l1s_order_step(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi,
+                    double *work)
+{
+    size_t n = s->n, d = s->d;
+    const double *v5[5];
+    double u5[5];
+    if (s->closed) {
+        for (size_t i = lo; i < hi; i++) {
+            closed_window(s, in, i, u5, v5);
+            l1s_kernel_window(d, s->frame, u5, v5, out + i * d, NULL, work);
+        }
+        return;
+    }
+    if (n < 5) {
+        /* One short window: rows outside [lo, hi) go to a scratch row. */
+        double *scratch = work + 8 * d;
+        const double *v[4];
+        double *o[4];
+        for (size_t k = 0; k < n; k++) {
+            v[k] = in + k * d;
+            o[k] = (k >= lo && k < hi) ? out + k * d : scratch;
+        }
+        l1s_kernel_short(n, d, s->frame, s->u, v, o, work);
+        return;
+    }
+    for (size_t i = lo; i < hi; i++) {
+        size_t first = i < 2 ? 0 : i > n - 3 ? n - 5 : i - 2;
+        for (int j = 0; j < 5; j++) {
+            u5[j] = s->u[first + (size_t)j];
+            v5[j] = in + (first + (size_t)j) * d;
+        }
+        if (first + 2 == i) {
+            l1s_kernel_window(d, s->frame, u5, v5, out + i * d, NULL, work);
+        } else {
+            /* First two / last two points: b1, b2 or b4, b5 of the end window. */
+            double *scratch = work + 8 * d;
+            double *ends[4] = {NULL, NULL, NULL, NULL};
+            size_t slot = i < 2 ? i : i - (n - 2) + 2;
+            ends[slot] = out + i * d;
+            l1s_kernel_window(d, s->frame, u5, v5, scratch, ends, work);
+        }
+    }
+}

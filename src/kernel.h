@@ -1,0 +1,60 @@
+/*
+ * The per-window kernel shared by every engine, and one order step over a
+ * range of points. A "sequence" is n values in R^d (D^{j-1} at the knots)
+ * with parameters u; the kernel computes D^j. Functional data are the
+ * L1S_FRAME_AXES case (every column independent).
+ */
+#ifndef L1S_KERNEL_H
+#define L1S_KERNEL_H
+
+#include <stddef.h>
+
+#include "l1spline/l1spline.h"
+
+typedef struct l1s_seq {
+    size_t n;        /* distinct knots (closed: without the closing repeat) */
+    size_t d;        /* coordinates per value */
+    const double *u; /* n strictly increasing parameters */
+    double period;   /* closed: u[0] + period closes the curve; 0 if open */
+    int closed;      /* windows wrap around */
+    l1s_frame frame; /* local frame or raw axes */
+} l1s_seq;
+
+/* Doubles of scratch the kernel needs for dimension d (per thread). */
+#define L1S_KERNEL_WORK(d) (9 * (size_t)(d) + 16)
+
+/*
+ * One five-point window: u[0..4] strictly increasing, v[0..4] the five values
+ * (each d doubles). Writes the middle derivative to mid (d doubles). If ends
+ * is not NULL, ends[0], ends[1], ends[2], ends[3] (each d doubles, or NULL to
+ * skip) receive b1, b2, b4, b5 of the same window (used at the sequence's
+ * first and last two points). work: L1S_KERNEL_WORK(d) doubles.
+ * Pure and thread-safe; the only per-window function every engine calls.
+ */
+void l1s_kernel_window(size_t d, l1s_frame frame, const double u[5],
+                       const double *const v[5], double *mid,
+                       double *const ends[4], double *work);
+
+/*
+ * A whole short open sequence, m = 2, 3 or 4 points: out[k] (d doubles)
+ * receives the derivative at point k. work as above.
+ */
+void l1s_kernel_short(size_t m, size_t d, l1s_frame frame, const double *u,
+                      const double *const *v, double *const *out,
+                      double *work);
+
+/*
+ * One order step for the points lo <= i < hi: out (n x d) row i receives the
+ * derivative at knot i of the sequence in (n x d). Rows outside [lo, hi) are
+ * not touched. Requires n >= 2 (closed: n >= 2 distinct knots).
+ * Deterministic: row i depends only on in's rows i-2..i+2 (wrapped if
+ * closed), never on lo or hi.
+ */
+void l1s_order_step(const l1s_seq *s, const double *in, double *out,
+                    size_t lo, size_t hi, double *work);
+
+/* |b - a| for two points of R^d: the chordal parameter step. Every engine
+ * and the stream use this one function, so parameters agree to the bit. */
+double l1s_chord(const double *a, const double *b, size_t d);
+
+#endif

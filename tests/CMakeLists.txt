@@ -1,0 +1,34 @@
+# One executable per tests/test_*.c, each linked with the support files
+# (every other tests/*.c: the oracle and helpers) and registered with ctest.
+find_package(CMocka REQUIRED)
+
+file(GLOB L1S_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
+file(GLOB L1S_TEST_SUPPORT CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.c")
+list(REMOVE_ITEM L1S_TEST_SUPPORT ${L1S_TEST_SOURCES})
+
+if(L1S_TEST_SUPPORT)
+  add_library(l1s_test_support STATIC ${L1S_TEST_SUPPORT})
+  set(l1s_scope PUBLIC)
+  l1s_target_flags(l1s_test_support)
+else()
+  add_library(l1s_test_support INTERFACE)
+  set(l1s_scope INTERFACE)
+endif()
+target_include_directories(l1s_test_support ${l1s_scope} "${CMAKE_CURRENT_SOURCE_DIR}"
+  "${PROJECT_SOURCE_DIR}/src")
+target_link_libraries(l1s_test_support ${l1s_scope} l1spline_lib CMocka::CMocka m)
+
+foreach(src ${L1S_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE l1s_test_support)
+  l1s_target_flags(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "L1S_CLI=$<TARGET_FILE:l1spline>;L1S_SOURCE_DIR=${PROJECT_SOURCE_DIR};L1S_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  # Threaded tests (names containing "thread", "engine", "stream" or
+  # "pipeline") carry the label that the TSan build runs.
+  if(name MATCHES "engine|stream|pipeline|thread|topology")
+    set_tests_properties(${name} PROPERTIES LABELS threads)
+  endif()
+endforeach()
