@@ -29,26 +29,30 @@
 
 /* One side's phi' as a function of b: nb sorted breakpoints p, regime r
  * between p[r-1] and p[r]. lo/hi: exact value at the regime's left/right end
- * (the value itself for a constant regime); sg: 0 for constant, else the sign
- * of y in that rational regime. */
+ * (the value itself for a constant regime); sg: 0 for a constant regime, else
+ * the sign of y in that rational regime. The tables are static: building a
+ * side costs five multiply-adds. */
 typedef struct side {
+    const double *lo, *hi;
+    const signed char *sg;
     int nb;
     double p[5];
-    double lo[6], hi[6];
-    signed char sg[6];
     double y0;    /* y = b - y0 */
     double delta; /* rational regimes: phi' = sg (5/3 - 2/3 (delta/y)^2) */
 } side;
 
-static void set_regime(side *s, int r, double lo, double hi, int sg)
-{
-    s->lo[r] = lo;
-    s->hi[r] = hi;
-    s->sg[r] = (signed char)sg;
-}
+/* phi'(x; delta), x = b - h, from the five regimes of section 3 and the
+ * symmetry phi(x; delta) = phi(-x; -delta). */
+static const double POS_LO[6] = {-K_FIVE3, -1, -1, 0, K_CH, K_CH};
+static const double POS_HI[6] = {-1, -1, 0, 0, K_CH, K_FIVE3};
+static const signed char POS_SG[6] = {-1, 0, 1, 0, 0, 1};
+static const double NEG_LO[6] = {-K_FIVE3, -K_CH, 0, 0, 1, 1};
+static const double NEG_HI[6] = {-K_CH, -K_CH, 0, 1, 1, K_FIVE3};
+static const signed char NEG_SG[6] = {-1, 0, 0, -1, 0, 1};
+static const double ZERO_V[2] = {-K_FIVE3, K_FIVE3}; /* delta = 0: (5/3)|x| */
+static const double ABS_V[2] = {-L1S_C, L1S_C};      /* a free end: c |b - h| */
+static const signed char CONST_SG[2] = {0, 0};
 
-/* phi'(b - h; delta) of section 3 (regime table from its five regimes and
- * the symmetry phi(x; delta) = phi(-x; -delta)). */
 static void side_phi(side *s, double h, double delta)
 {
     s->y0 = h - delta;
@@ -60,12 +64,9 @@ static void side_phi(side *s, double h, double delta)
         s->p[2] = h + L1S_R * delta;
         s->p[3] = h;
         s->p[4] = h + K_BP_HI * delta;
-        set_regime(s, 0, -K_FIVE3, -1, -1);
-        set_regime(s, 1, -1, -1, 0);
-        set_regime(s, 2, -1, 0, 1);
-        set_regime(s, 3, 0, 0, 0);
-        set_regime(s, 4, K_CH, K_CH, 0);
-        set_regime(s, 5, K_CH, K_FIVE3, 1);
+        s->lo = POS_LO;
+        s->hi = POS_HI;
+        s->sg = POS_SG;
     } else if (delta < 0) {
         s->nb = 5;
         s->p[0] = h + K_BP_HI * delta;
@@ -73,17 +74,14 @@ static void side_phi(side *s, double h, double delta)
         s->p[2] = h + L1S_R * delta;
         s->p[3] = h - 0.5 * delta;
         s->p[4] = h - 2 * delta;
-        set_regime(s, 0, -K_FIVE3, -K_CH, -1);
-        set_regime(s, 1, -K_CH, -K_CH, 0);
-        set_regime(s, 2, 0, 0, 0);
-        set_regime(s, 3, 0, 1, -1);
-        set_regime(s, 4, 1, 1, 0);
-        set_regime(s, 5, 1, K_FIVE3, 1);
-    } else { /* phi = (5/3) |x| */
+        s->lo = NEG_LO;
+        s->hi = NEG_HI;
+        s->sg = NEG_SG;
+    } else {
         s->nb = 1;
         s->p[0] = h;
-        set_regime(s, 0, -K_FIVE3, -K_FIVE3, 0);
-        set_regime(s, 1, K_FIVE3, K_FIVE3, 0);
+        s->lo = s->hi = ZERO_V;
+        s->sg = CONST_SG;
     }
 }
 
@@ -94,8 +92,8 @@ static void side_abs(side *s, double h)
     s->p[0] = h;
     s->y0 = h;
     s->delta = 0;
-    set_regime(s, 0, -L1S_C, -L1S_C, 0);
-    set_regime(s, 1, L1S_C, L1S_C, 0);
+    s->lo = s->hi = ABS_V;
+    s->sg = CONST_SG;
 }
 
 static double rational(const side *s, int r, double b)
@@ -105,12 +103,20 @@ static double rational(const side *s, int r, double b)
     return s->sg[r] > 0 ? v : -v;
 }
 
-/* Value of phi' in regime r at b, the piece's end; own: b is this side's own
- * breakpoint bounding regime r, where the exact end value is used. */
-static double value_at(const side *s, int r, double b, int own, int right)
+/* phi' just right of b, in regime r (b is the regime's left end or inside):
+ * at the side's own breakpoint the exact end value, else the regime's. */
+static double value_from(const side *s, int r, double b)
 {
-    if (own || s->sg[r] == 0)
-        return right ? s->hi[r] : s->lo[r];
+    if (s->sg[r] == 0 || (r > 0 && s->p[r - 1] == b))
+        return s->lo[r];
+    return rational(s, r, b);
+}
+
+/* phi' just left of b, in regime r (b is the regime's right end or inside). */
+static double value_upto(const side *s, int r, double b)
+{
+    if (s->sg[r] == 0 || (r < s->nb && s->p[r] == b))
+        return s->hi[r];
     return rational(s, r, b);
 }
 
@@ -119,12 +125,11 @@ static double bp_left(const side *s, int r) { return r > 0 ? s->p[r - 1] : -INFI
 
 static double f_prime(const side *a, int ra, const side *b, int rb, double x)
 {
-    return value_at(a, ra, x, 0, 0) + value_at(b, rb, x, 0, 0);
+    return rational(a, ra, x) + rational(b, rb, x);
 }
 
 /* Zero of F' inside the piece (lo, hi), where F'(lo+) < 0 < F'(hi-). */
-static double piece_root(const side *a, int ra, const side *b, int rb, double lo,
-                         double hi, double vlo)
+static double piece_root(const side *a, int ra, const side *b, int rb, double lo, double hi)
 {
     const side *ratl = a;
     int rr = ra;
@@ -142,11 +147,10 @@ static double piece_root(const side *a, int ra, const side *b, int rb, double lo
         return x < lo ? lo : x > hi ? hi : x;
     } else {
         /* Same signs: F' is smooth and increasing on the piece; Newton steps
-         * inside the bracket, bisection when one does not halve it. Ends
-         * when the bracket holds adjacent doubles (at most a few thousand
-         * halvings even over the whole double range). */
+         * inside the bracket, bisection when they do not halve it. Ends when
+         * the bracket holds adjacent doubles (a few thousand halvings at the
+         * very most, from any finite bracket). */
         double x = 0.5 * lo + 0.5 * hi, width = hi - lo;
-        (void)vlo;
         for (int it = 0; it < 10000; it++) {
             double f = f_prime(a, ra, b, rb, x);
             if (f == 0)
@@ -178,60 +182,70 @@ static double piece_root(const side *a, int ra, const side *b, int rb, double lo
     return x < lo ? lo : x > hi ? hi : x;
 }
 
-/* The minimiser of F = side a + side b closest to m: clamp(m, alpha1, alpha2). */
+static int count_below(const side *s, double m)
+{
+    int k = 0;
+    for (int i = 0; i < s->nb; i++)
+        k += s->p[i] < m;
+    return k;
+}
+
+static int count_upto(const side *s, double m)
+{
+    int k = 0;
+    for (int i = 0; i < s->nb; i++)
+        k += s->p[i] <= m;
+    return k;
+}
+
+/*
+ * The minimiser of F = side a + side b closest to m, clamp(m, alpha1,
+ * alpha2). F' is non-decreasing, so: m itself if 0 lies in [F'_-(m),
+ * F'_+(m)]; else walk the pieces from m towards the minimum and stop at the
+ * first piece end where F' reaches 0 (a jump, or the start of a flat piece),
+ * or inside the first piece where it crosses 0.
+ */
 static double solve_mid(const side *a, const side *b, double m)
 {
-    /* alpha1: walk the pieces upwards to the first point with F'_+ >= 0. */
-    int ra = 0, rb = 0;
-    double left = -INFINITY, alpha1;
-    for (;;) {
-        double pa = bp_right(a, ra), pb = bp_right(b, rb);
-        double right = pa < pb ? pa : pb;
-        double vl = value_at(a, ra, left, left == bp_left(a, ra), 0) +
-                    value_at(b, rb, left, left == bp_left(b, rb), 0);
-        if (vl >= 0) {
-            alpha1 = left;
-            break;
+    int ra = count_upto(a, m), rb = count_upto(b, m);
+    double vr = value_from(a, ra, m) + value_from(b, rb, m); /* F'_+(m) */
+    if (vr < 0) {
+        double left = m;
+        for (;;) {
+            double pa = bp_right(a, ra), pb = bp_right(b, rb);
+            double right = pa < pb ? pa : pb;
+            double v = value_upto(a, ra, right) + value_upto(b, rb, right);
+            if (v > 0)
+                return piece_root(a, ra, b, rb, left, right);
+            left = right;
+            while (ra < a->nb && a->p[ra] == left)
+                ra++;
+            while (rb < b->nb && b->p[rb] == left)
+                rb++;
+            if (value_from(a, ra, left) + value_from(b, rb, left) >= 0)
+                return left;
         }
-        double vr = value_at(a, ra, right, right == pa, 1) +
-                    value_at(b, rb, right, right == pb, 1);
-        if (vr > 0) {
-            /* Unique zero inside a strictly increasing piece: the answer. */
-            return piece_root(a, ra, b, rb, left, right, vl);
-        }
-        left = right;
-        while (ra < a->nb && a->p[ra] == left)
-            ra++;
-        while (rb < b->nb && b->p[rb] == left)
-            rb++;
     }
-    if (m <= alpha1)
-        return alpha1;
-    /* alpha2: walk downwards to the last point with F'_- <= 0. */
-    ra = a->nb;
-    rb = b->nb;
-    double right = INFINITY, alpha2;
+    ra = count_below(a, m);
+    rb = count_below(b, m);
+    double vl = value_upto(a, ra, m) + value_upto(b, rb, m); /* F'_-(m) */
+    if (vl <= 0)
+        return m;
+    double right = m;
     for (;;) {
         double pa = bp_left(a, ra), pb = bp_left(b, rb);
-        double lft = pa > pb ? pa : pb;
-        double vr = value_at(a, ra, right, right == bp_right(a, ra), 1) +
-                    value_at(b, rb, right, right == bp_right(b, rb), 1);
-        if (vr <= 0) {
-            alpha2 = right;
-            break;
-        }
-        double vl = value_at(a, ra, lft, lft == pa, 0) + value_at(b, rb, lft, lft == pb, 0);
-        if (vl < 0) {
-            alpha2 = piece_root(a, ra, b, rb, lft, right, vl);
-            break;
-        }
-        right = lft;
+        double left = pa > pb ? pa : pb;
+        double v = value_from(a, ra, left) + value_from(b, rb, left);
+        if (v < 0)
+            return piece_root(a, ra, b, rb, left, right);
+        right = left;
         while (ra > 0 && a->p[ra - 1] == right)
             ra--;
         while (rb > 0 && b->p[rb - 1] == right)
             rb--;
+        if (value_upto(a, ra, right) + value_upto(b, rb, right) <= 0)
+            return right;
     }
-    return m < alpha2 ? m : alpha2;
 }
 
 double l1s_side_y(double x, double delta)
