@@ -28,6 +28,8 @@ target_compile_definitions(l1spline_lib PRIVATE L1S_BUILDING
   L1S_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(l1spline_lib PUBLIC OpenMP::OpenMP_C Threads::Threads
   Hwloc::Hwloc m)
+# GLPK for the global L1 baseline (src/global.c); optional.
+include(L1sGlpk OPTIONAL)
 l1s_target_flags(l1spline_lib)
 add_library(l1spline::l1spline ALIAS l1spline_lib)
 

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "engine.h"
+#include "global.h"
 #include "kernel.h"
 
 l1s_status l1s_engine_serial(const l1s_seq *s, int order, const double *p, double *deriv)
@@ -82,6 +83,11 @@ static l1s_status check_common(size_t n, size_t d, const double *values,
         return fail(r, L1S_ERR_ORDER, 0, 0);
     if (p->opt.frame != L1S_FRAME_LOCAL && p->opt.frame != L1S_FRAME_AXES)
         return fail(r, L1S_ERR_ARG, 0, 0);
+    if (p->opt.method < L1S_METHOD_LOCAL || p->opt.method > L1S_METHOD_GLOBAL_TWO_STEP)
+        return fail(r, L1S_ERR_ARG, 0, 0);
+    if (p->opt.method != L1S_METHOD_LOCAL &&
+        p->opt.order != (p->opt.method == L1S_METHOD_GLOBAL_C1 ? 1 : 2))
+        return fail(r, L1S_ERR_ORDER, 0, 0);
     if (p->opt.engine < L1S_ENGINE_AUTO || p->opt.engine > L1S_ENGINE_PIPELINE ||
         p->opt.threads < 0)
         return fail(r, L1S_ERR_ARG, 0, 0);
@@ -206,11 +212,13 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     return L1S_OK;
 }
 
-static l1s_status run_engine(const prep *p, double *deriv)
+static l1s_status run_engine(const prep *p, double *deriv, l1s_report *r)
 {
     const l1s_seq *s = &p->seq;
     int order = p->opt.order;
     l1s_engine e = p->opt.engine;
+    if (p->opt.method != L1S_METHOD_LOCAL)
+        return l1s_global_fit(s, &p->opt, p->pts, deriv, r);
     if (e == L1S_ENGINE_SERIAL)
         return l1s_engine_serial(s, order, p->pts, deriv);
     int threads = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
@@ -258,7 +266,7 @@ l1s_status l1s_fit_functional(size_t n, size_t m, const double *x, const double 
     l1s_status st = prepare_functional(n, m, x, y, options, report, &p);
     if (st == L1S_OK && !deriv)
         st = fail(report, L1S_ERR_NULL, 0, 0);
-    if (st == L1S_OK && (st = run_engine(&p, deriv)) == L1S_OK) {
+    if (st == L1S_OK && (st = run_engine(&p, deriv, report)) == L1S_OK) {
         spread_repeat(&p, deriv);
         report_ok(report, p.rows);
     }
@@ -275,7 +283,7 @@ l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const double 
     l1s_status st = prepare_curve(n, d, points, u, options, report, u_out, &p);
     if (st == L1S_OK && !deriv)
         st = fail(report, L1S_ERR_NULL, 0, 0);
-    if (st == L1S_OK && (st = run_engine(&p, deriv)) == L1S_OK) {
+    if (st == L1S_OK && (st = run_engine(&p, deriv, report)) == L1S_OK) {
         spread_repeat(&p, deriv);
         if (u_out && p.rows > p.seq.n)
             u_out[p.rows - 1] = p.period_end;
@@ -310,7 +318,7 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
     } else {
         memcpy(u, p.seq.u, m * sizeof(double));
         memcpy(D, p.pts, m * d * sizeof(double));
-        st = run_engine(&p, D + m * d);
+        st = run_engine(&p, D + m * d, report);
     }
     if (st == L1S_OK) {
         *knots = m;

@@ -29,6 +29,8 @@ const char *l1s_status_message(l1s_status status)
     case L1S_ERR_CALLBACK: return "the callback stopped the stream";
     case L1S_ERR_STATE: return "the call is not allowed in the object's current state";
     case L1S_ERR_THREAD: return "a thread could not be created";
+    case L1S_ERR_SOLVER: return "the linear-program solver did not reach an optimum";
+    case L1S_ERR_UNSUPPORTED: return "this feature was not built into the library";
     }
     return "unknown status";
 }
@@ -43,4 +45,8 @@ void l1s_options_init(l1s_options *o)
     o->closed = 0;
     o->frame = L1S_FRAME_LOCAL;
     o->engine = L1S_ENGINE_AUTO;
+    o->method = L1S_METHOD_LOCAL;
+    o->eps = 1e-6;
+    o->eps2 = 1e-6;
+    o->lp_points = 0;
 }

@@ -61,7 +61,10 @@ typedef enum l1s_status {
     L1S_ERR_ARG,            /* another argument is out of range */
     L1S_ERR_CALLBACK,       /* a user callback returned non-zero */
     L1S_ERR_STATE,          /* call not allowed in the object's state */
-    L1S_ERR_THREAD          /* a thread could not be created */
+    L1S_ERR_THREAD,         /* a thread could not be created */
+    L1S_ERR_SOLVER,         /* global methods: the LP solver did not reach an
+                               optimum (report->solver_status says why) */
+    L1S_ERR_UNSUPPORTED     /* the feature was not built in (e.g. no GLPK) */
 } l1s_status;
 
 /* A short English sentence for a status (static storage, never NULL). */
@@ -83,6 +86,18 @@ typedef enum l1s_engine {
     L1S_ENGINE_PIPELINE = 3 /* pthread pipeline, one stage per order */
 } l1s_engine;
 
+/* How the derivatives are computed. The global methods are Lavery's L1
+ * splines (the paper's equations (1)-(2) and (12)), discretised by the
+ * midpoint rule and solved as linear programs: a baseline, O(n^1.5) or
+ * worse, for comparison with the local method. */
+typedef enum l1s_method {
+    L1S_METHOD_LOCAL = 0,          /* the local five-point method (default) */
+    L1S_METHOD_GLOBAL_C1 = 1,      /* global cubic L1 C1 (order must be 1) */
+    L1S_METHOD_GLOBAL_C2 = 2,      /* global quintic L1 C2, eq. (12) (order 2) */
+    L1S_METHOD_GLOBAL_TWO_STEP = 3 /* Lavery's two steps: T from the C1
+                                      problem, then M with T fixed (order 2) */
+} l1s_method;
+
 /* Options of a fit. Always initialise with l1s_options_init, then change the
  * fields you need: fields may be added at the end in later versions. */
 typedef struct l1s_options {
@@ -97,6 +112,11 @@ typedef struct l1s_options {
                              or OMP_NUM_THREADS when set) */
     size_t chunk;         /* windows per task; 0 = default */
     int pin;              /* pipeline: pin workers to distinct cores */
+    l1s_method method;    /* default L1S_METHOD_LOCAL */
+    double eps;           /* global methods: weight of sum |T_i| (default 1e-6) */
+    double eps2;          /* global C2: weight of sum |M_i| (default 1e-6) */
+    int lp_points;        /* global methods: midpoint-rule points per interval
+                             (default 0 = 8) */
 } l1s_options;
 
 /* Fills *options with the defaults documented above. NULL-safe. */
@@ -108,6 +128,8 @@ typedef struct l1s_report {
     size_t column;  /* offending coordinate / column where it applies */
     size_t points;  /* rows written (n minus dropped points) */
     size_t dropped; /* consecutive duplicates dropped (drop_duplicates) */
+    int solver_status;      /* global methods: the LP solver's status code */
+    long solver_iterations; /* global methods: iterations the solver took */
 } l1s_report;
 
 /*

@@ -1,0 +1,19 @@
+/*
+ * The global L1 splines of the paper (Lavery's method) as a baseline:
+ * midpoint-rule discretisation, one LP per coordinate, GLPK.
+ */
+#ifndef L1S_GLOBAL_H
+#define L1S_GLOBAL_H
+
+#include "kernel.h"
+
+/* Computes D^1 (C1) or D^1, D^2 (C2 methods) of the sequence s (open or
+ * closed, coordinate-wise: the frame is ignored) from D^0 = p into deriv
+ * (blocks of s->n x s->d, as the engines). o->method selects the problem;
+ * o->eps, o->eps2, o->lp_points its parameters. Fills report->solver_status
+ * and solver_iterations. A non-optimal LP is L1S_ERR_SOLVER, never a silent
+ * answer; without GLPK at build time, L1S_ERR_UNSUPPORTED. */
+l1s_status l1s_global_fit(const l1s_seq *s, const l1s_options *o, const double *p,
+                          double *deriv, l1s_report *report);
+
+#endif
