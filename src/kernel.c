@@ -33,8 +33,9 @@ static double dot(const double *a, const double *b, size_t d)
 /*
  * Gram-Schmidt (two passes, so the basis is orthonormal to rounding even
  * when a residual is small) over the nw vectors in w, in order, into E.
- * A vector whose residual is below 1e-10 of its own length lies in the span
- * already and is skipped; a zero vector is skipped. Returns the basis size.
+ * A residual below 1e-10 of the window's longest vector is rounding noise
+ * (e.g. a chord that is zero in exact arithmetic) and is skipped, so the
+ * frame is the one exact arithmetic would build. Returns the basis size.
  * Rotating or reflecting the data rotates or reflects every vector, hence
  * the basis: the construction is equivariant.
  */
@@ -42,10 +43,15 @@ static int build_frame(size_t d, double *w, int nw, double *E)
 {
     int k = 0;
     int kmax = d < 4 ? (int)d : 4;
+    double scale = 0;
+    for (int i = 0; i < nw; i++) {
+        double n0 = dot(w + (size_t)i * d, w + (size_t)i * d, d);
+        scale = n0 > scale ? n0 : scale;
+    }
+    double tiny = 1e-10 * sqrt(scale);
     for (int i = 0; i < nw && k < kmax; i++) {
         double *r = w + (size_t)i * d;
-        double n0 = sqrt(dot(r, r, d));
-        if (!(n0 > 0))
+        if (!(sqrt(dot(r, r, d)) > tiny))
             continue;
         for (int pass = 0; pass < 2; pass++)
             for (int j = 0; j < k; j++) {
@@ -55,7 +61,7 @@ static int build_frame(size_t d, double *w, int nw, double *E)
                     r[c] -= p * e[c];
             }
         double nr = sqrt(dot(r, r, d));
-        if (!(nr > 1e-10 * n0))
+        if (!(nr > tiny))
             continue;
         double *e = E + (size_t)k * d;
         for (size_t c = 0; c < d; c++)
