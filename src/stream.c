@@ -1,0 +1,292 @@
+/*
+ * Streams: open parametric points pushed in batches of any size, finished
+ * points delivered in order. The stages run inline, on the thread that
+ * pushes or finishes (no worker pool: the callback contract is "from the
+ * pushing thread, never concurrently", and a point's whole cascade of orders
+ * is a few windows, best done while its rows are in L1).
+ *
+ * Every order j keeps a ring of the last R rows of D^j (R >= 2K + 8, a power
+ * of two), so memory is O(K^2 d) whatever the stream's length. Row i of D^j
+ * is computed as soon as rows up to max(i + 2, 4) of D^{j-1} are final, with
+ * exactly the kernel calls l1s_order_step makes on the whole array (interior
+ * windows, the first and last windows' ends, l1s_kernel_short below 5
+ * points), and the parameters are accumulated with l1s_chord as the batch
+ * path does: a stream gives the bits of l1s_fit_curve on the same points.
+ * Hence D^K row i (i >= 2) is final once 2K more points have arrived; rows
+ * 0 and 1 are delivered together with row 2.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "kernel.h"
+
+struct l1s_stream {
+    size_t d;
+    int order;
+    l1s_frame frame;
+    int drop_duplicates;
+    l1s_point_fn callback;
+    void *user;
+    size_t mask;       /* R - 1 */
+    double *u;         /* R parameters */
+    size_t *source;    /* R input indices (differ from knot indices when dropping) */
+    double *rings;     /* (K + 1) rings of R x d: D^j row i at ring(j) + (i & mask) * d */
+    double *row;       /* (K + 1) x d: the point handed to the callback */
+    double *scratch;   /* d: unused outputs of end windows */
+    double *work;      /* L1S_KERNEL_WORK(d) */
+    size_t pushed;     /* input points seen */
+    size_t done[L1S_MAX_ORDER + 1]; /* rows of D^j final; done[0]: knots */
+    size_t delivered;
+    int finished;
+    int in_callback;
+    l1s_status status;
+    size_t error_index;
+};
+
+static double *ring_row(const l1s_stream *s, int j, size_t i)
+{
+    return s->rings + ((size_t)j * (s->mask + 1) + (i & s->mask)) * s->d;
+}
+
+static l1s_status fail(l1s_stream *s, l1s_status st, size_t index)
+{
+    s->status = st;
+    s->error_index = index;
+    return st;
+}
+
+L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d, const l1s_options *options,
+                                     l1s_point_fn callback, void *user)
+{
+    if (!out)
+        return L1S_ERR_NULL;
+    *out = NULL;
+    if (!callback)
+        return L1S_ERR_NULL;
+    if (d == 0)
+        return L1S_ERR_DIM;
+    /* The options as l1s_fit_curve reads them (older, shorter structs too). */
+    l1s_options opt;
+    l1s_options_init(&opt);
+    if (options) {
+        size_t size = options->struct_size;
+        if (size == 0 || size > sizeof opt)
+            size = sizeof opt;
+        memcpy(&opt, options, size);
+    }
+    if (opt.order < 1 || opt.order > L1S_MAX_ORDER)
+        return L1S_ERR_ORDER;
+    if ((opt.frame != L1S_FRAME_LOCAL && opt.frame != L1S_FRAME_AXES) || opt.closed ||
+        opt.engine < L1S_ENGINE_AUTO || opt.engine > L1S_ENGINE_PIPELINE || opt.threads < 0 ||
+        opt.method != L1S_METHOD_LOCAL)
+        return L1S_ERR_ARG;
+    size_t rows = 16;
+    while (rows < 2 * (size_t)opt.order + 8)
+        rows *= 2;
+    size_t k1 = (size_t)opt.order + 1;
+    if (d > SIZE_MAX / sizeof(double) / (rows * k1 + k1 + 16))
+        return L1S_ERR_OVERFLOW;
+    size_t wsize = L1S_KERNEL_WORK(d);
+    l1s_stream *s = calloc(1, sizeof *s);
+    if (!s)
+        return L1S_ERR_NOMEM;
+    s->d = d;
+    s->order = opt.order;
+    s->frame = opt.frame;
+    s->drop_duplicates = opt.drop_duplicates != 0;
+    s->callback = callback;
+    s->user = user;
+    s->mask = rows - 1;
+    s->u = malloc(rows * sizeof(double));
+    s->source = malloc(rows * sizeof(size_t));
+    s->rings = malloc((rows * k1 * d + k1 * d + d + wsize) * sizeof(double));
+    if (!s->u || !s->source || !s->rings) {
+        l1s_stream_free(s);
+        return L1S_ERR_NOMEM;
+    }
+    s->row = s->rings + rows * k1 * d;
+    s->scratch = s->row + k1 * d;
+    s->work = s->scratch + d;
+    s->status = L1S_OK;
+    *out = s;
+    return L1S_OK;
+}
+
+L1S_API void l1s_stream_free(l1s_stream *stream)
+{
+    if (!stream)
+        return;
+    free(stream->u);
+    free(stream->source);
+    free(stream->rings);
+    free(stream);
+}
+
+L1S_API size_t l1s_stream_error_index(const l1s_stream *stream)
+{
+    if (!stream)
+        return 0;
+    return stream->status != L1S_OK ? stream->error_index : stream->pushed;
+}
+
+/* The window of D^{j-1} rows first..first+4. */
+static void window(const l1s_stream *s, int j, size_t first, double u5[5], const double *v5[5])
+{
+    for (size_t k = 0; k < 5; k++) {
+        u5[k] = s->u[(first + k) & s->mask];
+        v5[k] = ring_row(s, j - 1, first + k);
+    }
+}
+
+/* Row i of D^j of a sequence of at least 5 knots, n of them known (the end
+ * window is used only when the sequence is complete): the kernel calls of
+ * l1s_order_step. */
+static void compute_row(l1s_stream *s, int j, size_t i, size_t n)
+{
+    double u5[5];
+    const double *v5[5];
+    double *ends[4] = {NULL, NULL, NULL, NULL};
+    if (i < 2) {
+        window(s, j, 0, u5, v5);
+        ends[i] = ring_row(s, j, i);
+    } else if (i + 2 >= n) {
+        window(s, j, n - 5, u5, v5);
+        ends[i + 4 - n] = ring_row(s, j, i);
+    } else {
+        window(s, j, i - 2, u5, v5);
+        l1s_kernel_window(s->d, s->frame, u5, v5, ring_row(s, j, i), NULL, s->work);
+        return;
+    }
+    l1s_kernel_window(s->d, s->frame, u5, v5, s->scratch, ends, s->work);
+}
+
+/* A whole sequence of 2..4 knots: one short window per order. */
+static void compute_short(l1s_stream *s, int j, size_t n)
+{
+    double u[4];
+    const double *v[4];
+    double *o[4];
+    for (size_t k = 0; k < n; k++) {
+        u[k] = s->u[k & s->mask];
+        v[k] = ring_row(s, j - 1, k);
+        o[k] = ring_row(s, j, k);
+    }
+    l1s_kernel_short(n, s->d, s->frame, u, v, o, s->work);
+}
+
+/* Computes every row that became final, order by order, then hands the
+ * points final at every order to the callback. complete: no more points. */
+static l1s_status advance(l1s_stream *s, int complete)
+{
+    size_t n = s->done[0];
+    for (int j = 1; j <= s->order; j++) {
+        size_t have = s->done[j - 1]; /* final rows of D^{j-1} */
+        size_t i = s->done[j];
+        if (complete && n < 5) {
+            compute_short(s, j, n);
+            i = n;
+        } else if (complete) {
+            for (; i < n; i++)
+                compute_row(s, j, i, n);
+        } else if (have >= 5) {
+            for (; i + 2 < have; i++)
+                compute_row(s, j, i, SIZE_MAX);
+        }
+        s->done[j] = i;
+    }
+    size_t k1 = (size_t)s->order + 1, d = s->d;
+    for (; s->delivered < s->done[s->order]; s->delivered++) {
+        size_t i = s->delivered;
+        for (size_t j = 0; j < k1; j++)
+            memcpy(s->row + j * d, ring_row(s, (int)j, i), d * sizeof(double));
+        s->in_callback = 1;
+        int stop = s->callback(s->user, i, s->u[i & s->mask], s->row);
+        s->in_callback = 0;
+        if (stop)
+            return fail(s, L1S_ERR_CALLBACK, s->source[i & s->mask]);
+    }
+    return L1S_OK;
+}
+
+static int rows_equal(const double *a, const double *b, size_t d)
+{
+    for (size_t c = 0; c < d; c++)
+        if (a[c] != b[c])
+            return 0;
+    return 1;
+}
+
+/* Checks and stores one input point as knot done[0], or drops it. */
+static l1s_status accept(l1s_stream *s, const double *p)
+{
+    size_t d = s->d, m = s->done[0], index = s->pushed;
+    for (size_t c = 0; c < d; c++)
+        if (!isfinite(p[c]))
+            return fail(s, L1S_ERR_NOT_FINITE, index);
+    double u = 0;
+    if (m > 0) {
+        const double *prev = ring_row(s, 0, m - 1);
+        if (rows_equal(prev, p, d)) {
+            if (!s->drop_duplicates)
+                return fail(s, L1S_ERR_DUPLICATE, index);
+            s->pushed++;
+            return L1S_OK;
+        }
+        double up = s->u[(m - 1) & s->mask];
+        u = up + l1s_chord(prev, p, d);
+        /* A chord that overflows, or one too short to move u. */
+        if (!isfinite(u))
+            return fail(s, L1S_ERR_NOT_FINITE, index);
+        if (!(u > up))
+            return fail(s, L1S_ERR_NOT_INCREASING, index);
+    }
+    memcpy(ring_row(s, 0, m), p, d * sizeof(double));
+    s->u[m & s->mask] = u;
+    s->source[m & s->mask] = index;
+    s->done[0] = m + 1;
+    s->pushed++;
+    return L1S_OK;
+}
+
+static l1s_status usable(const l1s_stream *s)
+{
+    if (s->status != L1S_OK)
+        return s->status;
+    if (s->finished || s->in_callback)
+        return L1S_ERR_STATE;
+    return L1S_OK;
+}
+
+L1S_API l1s_status l1s_stream_push(l1s_stream *stream, size_t count, const double *points)
+{
+    if (!stream)
+        return L1S_ERR_NULL;
+    l1s_status st = usable(stream);
+    if (st != L1S_OK)
+        return st;
+    if (count > 0 && !points)
+        return L1S_ERR_NULL;
+    for (size_t k = 0; k < count; k++) {
+        size_t m = stream->done[0];
+        if ((st = accept(stream, points + k * stream->d)) != L1S_OK)
+            return st;
+        if (stream->done[0] != m && (st = advance(stream, 0)) != L1S_OK)
+            return st;
+    }
+    return L1S_OK;
+}
+
+L1S_API l1s_status l1s_stream_finish(l1s_stream *stream)
+{
+    if (!stream)
+        return L1S_ERR_NULL;
+    l1s_status st = usable(stream);
+    if (st != L1S_OK)
+        return st;
+    if (stream->done[0] < 2)
+        return fail(stream, L1S_ERR_TOO_FEW, stream->pushed);
+    stream->finished = 1;
+    return advance(stream, 1);
+}
