@@ -1,0 +1,279 @@
+/*
+ * The batch (OpenMP) and pipeline (pthreads) engines give the serial
+ * reference's bits (memcmp), for orders K = 1..4, dimensions 1..4, chunk
+ * sizes 1, 2, 3, 7, 64, 4096, thread counts 1, 2, 3, 8, open and closed
+ * curves, both frames; through the engine functions and through the public
+ * fit calls. The reference is l1s_engine_serial (order by order over the
+ * whole array); nothing here is computed by the engine under test.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "engine.h"
+#include "engine_support.h"
+
+#if defined(__SANITIZE_THREAD__)
+/* libgomp is not instrumented: TSan does not see a team's start, so the
+ * workers' reads of the region's shared-variable block (top frame: the
+ * outlined *_omp_fn) look racy. The engine restates libgomp's barriers
+ * with atomics under TSan, so every other access is still checked. */
+const char *__tsan_default_suppressions(void);
+const char *__tsan_default_suppressions(void) { return "race_top:_omp_fn\n"; }
+#endif
+
+
+static const size_t chunks[] = {1, 2, 3, 7, 64, 4096};
+static const int thread_counts[] = {1, 2, 3, 8};
+#define NCHUNKS (sizeof chunks / sizeof chunks[0])
+#define NTHREADS (sizeof thread_counts / sizeof thread_counts[0])
+
+typedef struct problem {
+    l1s_seq s;
+    int order;
+    double *pts, *u, *ref, *out;
+} problem;
+
+static void problem_make(problem *p, eng_rng *r, eng_kind kind, size_t n, size_t d, int order,
+                         int closed, l1s_frame frame)
+{
+    p->pts = malloc(n * d * sizeof(double));
+    p->u = malloc(n * sizeof(double));
+    p->ref = malloc((size_t)order * n * d * sizeof(double));
+    p->out = malloc((size_t)order * n * d * sizeof(double));
+    assert_non_null(p->pts);
+    assert_non_null(p->u);
+    assert_non_null(p->ref);
+    assert_non_null(p->out);
+    eng_curve(r, kind, n, d, p->pts);
+    double period = eng_chordal(n, d, p->pts, p->u);
+    p->s = (l1s_seq){n, d, p->u, closed ? period : 0, closed, frame};
+    p->order = order;
+    assert_int_equal(l1s_engine_serial(&p->s, order, p->pts, p->ref), L1S_OK);
+}
+
+static void problem_free(problem *p)
+{
+    free(p->pts);
+    free(p->u);
+    free(p->ref);
+    free(p->out);
+}
+
+/* Fills out with a pattern no engine writes, so unwritten rows show. */
+static void poison(problem *p)
+{
+    size_t count = (size_t)p->order * p->s.n * p->s.d;
+    for (size_t i = 0; i < count; i++)
+        p->out[i] = -1234.5678;
+}
+
+/* 1 if out == ref to the bit; else prints the first difference. */
+static int same_bits(const problem *p, const char *engine, size_t chunk, int threads)
+{
+    size_t n = p->s.n, d = p->s.d, count = (size_t)p->order * n * d;
+    if (memcmp(p->out, p->ref, count * sizeof(double)) == 0)
+        return 1;
+    for (size_t i = 0; i < count; i++)
+        if (memcmp(&p->out[i], &p->ref[i], sizeof(double)) != 0) {
+            print_message("%s differs: n=%zu d=%zu K=%d closed=%d frame=%d chunk=%zu threads=%d:"
+                          " D^%zu row %zu coord %zu: %.17g vs %.17g\n",
+                          engine, n, d, p->order, p->s.closed, (int)p->s.frame, chunk, threads,
+                          i / (n * d) + 1, (i % (n * d)) / d, i % d, p->out[i], p->ref[i]);
+            break;
+        }
+    return 0;
+}
+
+/* Both engines, every chunk size and thread count, on one problem. */
+static int check_all(problem *p, size_t nchunk, const size_t *chunk_list, size_t nthread,
+                     const int *thread_list)
+{
+    int bad = 0;
+    for (size_t a = 0; a < nchunk; a++)
+        for (size_t b = 0; b < nthread; b++) {
+            size_t chunk = chunk_list[a];
+            int threads = thread_list[b];
+            poison(p);
+            assert_int_equal(l1s_engine_batch(&p->s, p->order, p->pts, p->out, threads, chunk),
+                             L1S_OK);
+            bad += !same_bits(p, "batch", chunk, threads);
+            poison(p);
+            assert_int_equal(l1s_engine_pipeline(&p->s, p->order, p->pts, p->out, threads,
+                                                 chunk, (int)(a % 2)),
+                             L1S_OK);
+            bad += !same_bits(p, "pipeline", chunk, threads);
+        }
+    return bad;
+}
+
+/* Lengths around chunk multiples (a short last chunk of 1 row matters on
+ * closed curves, whose first chunk reads it). */
+static const size_t lengths[] = {50, 57, 64, 65, 100, 129, 200, 257, 300};
+
+static void matrix(int closed)
+{
+    eng_rng r = {closed ? 77u : 11u};
+    int bad = 0;
+    for (int order = 1; order <= 4; order++)
+        for (size_t d = 1; d <= 4; d++) {
+            problem p;
+            size_t n = lengths[eng_below(&r, sizeof lengths / sizeof lengths[0])];
+            eng_kind kind = (eng_kind)eng_below(&r, ENG_KINDS);
+            l1s_frame frame = (order + (int)d) % 2 ? L1S_FRAME_LOCAL : L1S_FRAME_AXES;
+            problem_make(&p, &r, kind, n, d, order, closed, frame);
+            bad += check_all(&p, NCHUNKS, chunks, NTHREADS, thread_counts);
+            problem_free(&p);
+        }
+    assert_int_equal(bad, 0);
+}
+
+static void test_matrix_open(void **state)
+{
+    (void)state;
+    matrix(0);
+}
+
+static void test_matrix_closed(void **state)
+{
+    (void)state;
+    matrix(1);
+}
+
+/* Sequences of 2..9 knots: l1s_kernel_short below 5 (open), windows that
+ * wrap several times (closed), end windows that overlap. */
+static void test_short_sequences(void **state)
+{
+    (void)state;
+    static const size_t small_chunks[] = {1, 2, 3, 4096};
+    static const int small_threads[] = {1, 2, 3};
+    eng_rng r = {5};
+    int bad = 0;
+    for (int closed = 0; closed <= 1; closed++)
+        for (size_t n = 2; n <= 9; n++)
+            for (int order = 1; order <= 3; order++) {
+                problem p;
+                size_t d = 1 + eng_below(&r, 3);
+                problem_make(&p, &r, (eng_kind)(n % ENG_KINDS), n, d, order, closed,
+                             n % 2 ? L1S_FRAME_LOCAL : L1S_FRAME_AXES);
+                bad += check_all(&p, 4, small_chunks, 3, small_threads);
+                problem_free(&p);
+            }
+    assert_int_equal(bad, 0);
+}
+
+/* A few larger sequences: many chunks per worker. */
+static void test_large(void **state)
+{
+    (void)state;
+    static const size_t big_chunks[] = {7, 64, 4096};
+    static const int big_threads[] = {2, 3};
+    eng_rng r = {99};
+    int bad = 0;
+    for (int closed = 0; closed <= 1; closed++) {
+        problem p;
+        problem_make(&p, &r, ENG_WALK, closed ? 20003 : 20001, 3, 2 + closed, closed,
+                     L1S_FRAME_LOCAL);
+        bad += check_all(&p, 3, big_chunks, 2, big_threads);
+        problem_free(&p);
+    }
+    assert_int_equal(bad, 0);
+}
+
+/* The public calls dispatch options.engine, threads (0 = default) and
+ * chunk (0 = default) to the same bits. */
+static void test_fit_api(void **state)
+{
+    (void)state;
+    eng_rng r = {123};
+    static const l1s_engine engines[] = {L1S_ENGINE_AUTO, L1S_ENGINE_BATCH,
+                                         L1S_ENGINE_PIPELINE};
+    for (int closed = 0; closed <= 1; closed++) {
+        size_t n = 9000, d = 3;
+        int order = 3;
+        double *pts = malloc(n * d * sizeof(double));
+        double *ref = malloc((size_t)order * n * d * sizeof(double));
+        double *out = malloc((size_t)order * n * d * sizeof(double));
+        double *u_ref = malloc(n * sizeof(double)), *u_out = malloc(n * sizeof(double));
+        assert_true(pts && ref && out && u_ref && u_out);
+        eng_curve(&r, ENG_SMOOTH, n, d, pts);
+        l1s_options o;
+        l1s_options_init(&o);
+        o.order = order;
+        o.closed = closed;
+        o.engine = L1S_ENGINE_SERIAL;
+        assert_int_equal(l1s_fit_curve(n, d, pts, NULL, &o, u_ref, ref, NULL), L1S_OK);
+        for (size_t e = 0; e < sizeof engines / sizeof engines[0]; e++)
+            for (int t = 0; t <= 3; t += 3) {
+                o.engine = engines[e];
+                o.threads = t;
+                o.chunk = t ? 100 : 0;
+                o.pin = t != 0;
+                memset(out, 0, (size_t)order * n * d * sizeof(double));
+                assert_int_equal(l1s_fit_curve(n, d, pts, NULL, &o, u_out, out, NULL), L1S_OK);
+                assert_memory_equal(u_out, u_ref, n * sizeof(double));
+                assert_memory_equal(out, ref, (size_t)order * n * d * sizeof(double));
+            }
+        free(pts);
+        free(ref);
+        free(out);
+        free(u_ref);
+        free(u_out);
+    }
+}
+
+/* Every pipeline worker is joined when the call returns. */
+static void test_pipeline_joins(void **state)
+{
+    (void)state;
+    eng_rng r = {8};
+    problem p;
+    problem_make(&p, &r, ENG_WALK, 3000, 2, 3, 0, L1S_FRAME_LOCAL);
+    int before = eng_thread_count();
+    assert_true(before >= 1);
+    for (int k = 0; k < 20; k++) {
+        assert_int_equal(l1s_engine_pipeline(&p.s, 3, p.pts, p.out, 8, 16, k % 2), L1S_OK);
+        assert_int_equal(eng_wait_thread_count(before), before);
+    }
+    assert_memory_equal(p.out, p.ref, 3 * 3000 * 2 * sizeof(double));
+    problem_free(&p);
+}
+
+/* Bad arguments fail with a status, never a crash. */
+static void test_arguments(void **state)
+{
+    (void)state;
+    double u[3] = {0, 1, 2}, pts[3] = {0, 1, 0}, out[3];
+    l1s_seq s = {3, 1, u, 0, 0, L1S_FRAME_AXES};
+    assert_int_equal(l1s_engine_batch(NULL, 1, pts, out, 2, 1), L1S_ERR_NULL);
+    assert_int_equal(l1s_engine_batch(&s, 1, NULL, out, 2, 1), L1S_ERR_NULL);
+    assert_int_equal(l1s_engine_pipeline(&s, 1, pts, NULL, 2, 1, 0), L1S_ERR_NULL);
+    assert_int_equal(l1s_engine_batch(&s, 0, pts, out, 2, 1), L1S_ERR_ORDER);
+    assert_int_equal(l1s_engine_pipeline(&s, L1S_MAX_ORDER + 1, pts, out, 2, 1, 0),
+                     L1S_ERR_ORDER);
+    /* threads < 1 and chunk 0 fall back to 1. */
+    double ref[3];
+    assert_int_equal(l1s_engine_serial(&s, 1, pts, ref), L1S_OK);
+    assert_int_equal(l1s_engine_batch(&s, 1, pts, out, 0, 0), L1S_OK);
+    assert_memory_equal(out, ref, sizeof ref);
+    memset(out, 0, sizeof out);
+    assert_int_equal(l1s_engine_pipeline(&s, 1, pts, out, -3, 0, 0), L1S_OK);
+    assert_memory_equal(out, ref, sizeof ref);
+}
+
+int main(void)
+{
+    eng_watchdog(300);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_matrix_open),   cmocka_unit_test(test_matrix_closed),
+        cmocka_unit_test(test_short_sequences), cmocka_unit_test(test_large),
+        cmocka_unit_test(test_fit_api),       cmocka_unit_test(test_pipeline_joins),
+        cmocka_unit_test(test_arguments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
