@@ -1,37 +1,95 @@
 cmake_minimum_required(VERSION 3.25)
-project(l1spline VERSION 0.1.0 LANGUAGES C)
+
+# One version, the header's: L1S_VERSION_MAJOR/_MINOR/_PATCH.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/l1spline/l1spline.h" l1s_version_lines
+  REGEX "^#define L1S_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*#define L1S_VERSION_${part} ([0-9]+).*" "\\1" l1s_${part}
+    "${l1s_version_lines}")
+endforeach()
+project(l1spline VERSION ${l1s_MAJOR}.${l1s_MINOR}.${l1s_PATCH} LANGUAGES C)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(L1sCompilerFlags)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(L1S_BUILD_TESTS "Build the cmocka test suite" ON)
-option(L1S_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+# Tests and benchmarks by default only when l1spline is the main project (not
+# when it is pulled in with add_subdirectory or FetchContent).
+option(L1S_BUILD_TESTS "Build the cmocka test suite" ${PROJECT_IS_TOP_LEVEL})
+option(L1S_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(L1S_BUILD_EXAMPLES "Build the Fortran example (when a Fortran compiler is found)"
+  ${PROJECT_IS_TOP_LEVEL})
+option(L1S_INSTALL "Generate the install rules" ON)
 set(L1S_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+
+# ABI version, the SONAME's number (libl1spline.so.N): bumped whenever a
+# release breaks binary compatibility, independently of the release version.
+set(L1S_ABI_VERSION 0)
 
 find_package(OpenMP REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 find_package(Hwloc REQUIRED)
+set(l1s_deps OpenMP::OpenMP_C Threads::Threads Hwloc::Hwloc m)
 
-# The library: every file of src/ (the CLI lives in src/cli/).
+# The library: every file of src/ (the CLI lives in src/cli/), compiled once
+# into an object library; the shared and the static library are made of the
+# same objects. Hidden visibility: only the header's L1S_API functions are
+# exported from the shared library.
 file(GLOB L1S_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.c")
-add_library(l1spline_lib ${L1S_SOURCES})
-set_target_properties(l1spline_lib PROPERTIES OUTPUT_NAME l1spline
-  C_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
-target_include_directories(l1spline_lib
+add_library(l1spline_obj OBJECT ${L1S_SOURCES})
+set_target_properties(l1spline_obj PROPERTIES C_VISIBILITY_PRESET hidden
+  POSITION_INDEPENDENT_CODE ON)
+target_include_directories(l1spline_obj
   PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
-target_compile_definitions(l1spline_lib PRIVATE L1S_BUILDING
+target_compile_definitions(l1spline_obj PRIVATE L1S_BUILDING
   L1S_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(l1spline_lib PUBLIC OpenMP::OpenMP_C Threads::Threads
-  Hwloc::Hwloc m)
-# GLPK for the global L1 baseline (src/global.c); optional.
-include(L1sGlpk OPTIONAL)
+target_link_libraries(l1spline_obj PUBLIC ${l1s_deps})
+l1s_target_flags(l1spline_obj)
+
+set(l1s_public_includes "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+
+# The static library: what the tests, the benchmarks and the CLI link (they
+# use internal, hidden functions too). In the build tree its dependencies are
+# public (tests may use OpenMP and hwloc); installed, they are link-only.
+add_library(l1spline_lib STATIC $<TARGET_OBJECTS:l1spline_obj>)
+set_target_properties(l1spline_lib PROPERTIES OUTPUT_NAME l1spline EXPORT_NAME static)
+target_include_directories(l1spline_lib PUBLIC ${l1s_public_includes})
+target_link_libraries(l1spline_lib PRIVATE ${l1s_deps}
+  INTERFACE "$<BUILD_INTERFACE:${l1s_deps}>")
 l1s_target_flags(l1spline_lib)
-add_library(l1spline::l1spline ALIAS l1spline_lib)
+
+# The shared library. Its dependencies are private: they are recorded in the
+# library itself (DT_NEEDED), so its users need none of them.
+add_library(l1spline_shared SHARED $<TARGET_OBJECTS:l1spline_obj>)
+set_target_properties(l1spline_shared PROPERTIES OUTPUT_NAME l1spline EXPORT_NAME l1spline
+  VERSION ${PROJECT_VERSION} SOVERSION ${L1S_ABI_VERSION})
+target_include_directories(l1spline_shared PUBLIC ${l1s_public_includes})
+target_link_libraries(l1spline_shared PRIVATE ${l1s_deps})
+if(NOT L1S_SANITIZE)
+  target_link_options(l1spline_shared PRIVATE "LINKER:--no-undefined")
+endif()
+l1s_target_flags(l1spline_shared)
+
+# GLPK for the global L1 baseline (src/global.c); optional. L1sGlpk.cmake
+# configures l1spline_lib; the objects are compiled in l1spline_obj and the
+# shared library links its own dependencies, so both get GLPK here too.
+include(L1sGlpk OPTIONAL)
+if(TARGET L1s::Glpk)
+  target_compile_definitions(l1spline_obj PRIVATE L1S_HAVE_GLPK)
+  target_link_libraries(l1spline_obj PRIVATE L1s::Glpk)
+  target_link_libraries(l1spline_shared PRIVATE L1s::Glpk)
+endif()
+
+# The names an installed package gives (cmake/l1splineConfig.cmake.in), for
+# projects that add this tree with add_subdirectory.
+add_library(l1spline::l1spline ALIAS l1spline_shared)
+add_library(l1spline::static ALIAS l1spline_lib)
 
 # The command-line program, at the top of the build tree.
 file(GLOB L1S_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c")
@@ -39,8 +97,42 @@ add_executable(l1spline ${L1S_CLI_SOURCES})
 target_include_directories(l1spline PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(l1spline PRIVATE l1spline_lib)
 target_compile_definitions(l1spline PRIVATE L1S_VERSION_STRING="${PROJECT_VERSION}")
-set_target_properties(l1spline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+set_target_properties(l1spline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 l1s_target_flags(l1spline)
+
+# C++ (the benchmarks' wrapper, the tests' C++ consumer of the header) and
+# Fortran (the module of src/fortran/ and its example) when their compilers
+# are present.
+include(CheckLanguage)
+if(L1S_BUILD_TESTS OR L1S_BUILD_BENCH)
+  check_language(CXX)
+  if(CMAKE_CXX_COMPILER)
+    enable_language(CXX)
+  endif()
+endif()
+if(L1S_BUILD_EXAMPLES)
+  check_language(Fortran)
+  if(CMAKE_Fortran_COMPILER)
+    enable_language(Fortran)
+    add_executable(l1spline_fortran_example
+      "${CMAKE_CURRENT_SOURCE_DIR}/src/fortran/l1spline.f90"
+      "${CMAKE_CURRENT_SOURCE_DIR}/src/fortran/example.f90")
+    set_target_properties(l1spline_fortran_example PROPERTIES
+      Fortran_MODULE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/fortran")
+    # Standard Fortran 2003; no contractions, as in C (the tests compare the
+    # example's output with its C twin's to the bit).
+    if(CMAKE_Fortran_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(l1spline_fortran_example PRIVATE
+        -std=f2003 -Wall -Werror -ffp-contract=off)
+    endif()
+    target_link_libraries(l1spline_fortran_example PRIVATE l1spline_shared)
+    l1s_target_flags(l1spline_fortran_example)
+  endif()
+endif()
+
+if(L1S_INSTALL)
+  include(L1sInstall)
+endif()
 
 if(L1S_BUILD_TESTS)
   enable_testing()

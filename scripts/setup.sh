@@ -9,7 +9,9 @@ packages=(
   libhwloc-dev hwloc                 # topology and pinning
   libcmocka-dev                      # tests
   libbenchmark-dev g++               # benchmarks (Google Benchmark, C++ wrapper)
+  gfortran                           # the Fortran module's example and tests
   libgsl-dev                         # benchmark baselines only
+  libglpk-dev                        # the global L1 baseline (LP solver)
   libxml2-utils                      # xmllint validates the SVG output in tests
   python3                            # test data generators in scripts
 )
