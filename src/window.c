@@ -13,8 +13,8 @@
  * sum of exact constants: flat bottoms come out exactly flat and the
  * tie-break clamp((h2 + h3) / 2, alpha1, alpha2) is decided without
  * rounding (the trap of section 4). Inside a piece the zero of F' has a
- * closed form unless both sides are rational with the same sign of y; that
- * one case runs a bracketed Newton-bisection to adjacent doubles.
+ * closed form (one rational side against a constant, or two of opposite
+ * signs; two of the same sign never cancel): no iteration anywhere.
  */
 #include "window.h"
 
@@ -123,11 +123,6 @@ static double value_upto(const side *s, int r, double b)
 static double bp_right(const side *s, int r) { return r < s->nb ? s->p[r] : INFINITY; }
 static double bp_left(const side *s, int r) { return r > 0 ? s->p[r - 1] : -INFINITY; }
 
-static double f_prime(const side *a, int ra, const side *b, int rb, double x)
-{
-    return rational(a, ra, x) + rational(b, rb, x);
-}
-
 /* Zero of F' inside the piece (lo, hi), where F'(lo+) < 0 < F'(hi-). */
 static double piece_root(const side *a, int ra, const side *b, int rb, double lo, double hi)
 {
@@ -141,38 +136,19 @@ static double piece_root(const side *a, int ra, const side *b, int rb, double lo
     } else if (b->sg[rb] == 0) {
         c = b->lo[rb];
     } else if (a->sg[ra] != b->sg[rb]) {
-        /* Opposite signs: |delta_a / y_a| = |delta_b / y_b|, linear in b. */
+        /* Opposite signs: |delta_a / y_a| = |delta_b / y_b|, linear in b
+         * (weights, not products of slopes, so no overflow at any scale). */
         double da = fabs(a->delta), db = fabs(b->delta);
-        double x = (da * b->y0 + db * a->y0) / (da + db);
+        double wa = da / (da + db);
+        double x = wa * b->y0 + (1 - wa) * a->y0;
         return x < lo ? lo : x > hi ? hi : x;
     } else {
-        /* Same signs: F' is smooth and increasing on the piece; Newton steps
-         * inside the bracket, bisection when they do not halve it. Ends when
-         * the bracket holds adjacent doubles (a few thousand halvings at the
-         * very most, from any finite bracket). */
-        double x = 0.5 * lo + 0.5 * hi, width = hi - lo;
-        for (int it = 0; it < 10000; it++) {
-            double f = f_prime(a, ra, b, rb, x);
-            if (f == 0)
-                return x;
-            if (f < 0)
-                lo = x;
-            else
-                hi = x;
-            double ya = x - a->y0, yb = x - b->y0;
-            double ta = a->delta / ya, tb = b->delta / yb;
-            /* d/db phi' = (4/3) delta^2 / |y|^3 */
-            double fp = 2 * K_TWO3 * (ta * ta / fabs(ya) + tb * tb / fabs(yb));
-            double nx = x - f / fp;
-            if (!(nx > lo && nx < hi) || ((it & 3) == 3 && hi - lo > 0.5 * width)) {
-                nx = 0.5 * lo + 0.5 * hi;
-                width = hi - lo;
-            }
-            if (nx <= lo || nx >= hi || nx == x)
-                return x;
-            x = nx;
-        }
-        return x;
+        /* Same signs: F' cannot vanish inside such a piece (the values of a
+         * rational regime lie in (-1, 0) or (1, 5/3) for sign +1, in
+         * (-5/3, -1) or (0, 1) for sign -1, and no two of one sign cancel).
+         * Only rounding at a sliver piece between two nearly equal
+         * breakpoints leads here: the zero is at its ends. */
+        return 0.5 * lo + 0.5 * hi;
     }
     /* One rational side with sign s against a constant c:
      * s (5/3 - 2/3 (delta/y)^2) = -c  =>  |y| = |delta| sqrt(2 / (5 + 3 s c)). */
@@ -292,19 +268,15 @@ void l1s_window3(const double h[2], double b[3])
 
 void l1s_window4(const double h[3], double b[4])
 {
-    /* Solve once with b2 as the middle (tie-break to (h1+h2)/2) and once with
-     * b3 (tie-break to (h2+h3)/2), and average the two minimisers: the
-     * minimiser set is convex, and the average is exactly mirror symmetric. */
+    /* c |b2 - h1| + phi(b2 - h2; h3 - h2): its derivative is +-c plus a phi'
+     * regime, and c is none of phi's constants, so it is never identically
+     * 0 on a piece: the minimiser is unique (no tie-break needed) and the
+     * result is mirror symmetric up to rounding. */
     side a, s;
     side_abs(&a, h[0]);
     side_phi(&s, h[1], h[2] - h[1]);
-    double b2l = solve_mid(&a, &s, 0.5 * h[0] + 0.5 * h[1]);
-    double b3l = h[1] + l1s_side_y(b2l - h[1], h[2] - h[1]);
-    side_phi(&s, h[1], h[0] - h[1]);
-    side_abs(&a, h[2]);
-    double b3r = solve_mid(&s, &a, 0.5 * h[1] + 0.5 * h[2]);
-    double b2r = h[1] + l1s_side_y(b3r - h[1], h[0] - h[1]);
-    double b2 = 0.5 * b2l + 0.5 * b2r, b3 = 0.5 * b3l + 0.5 * b3r;
+    double b2 = solve_mid(&a, &s, 0.5 * h[0] + 0.5 * h[1]);
+    double b3 = h[1] + l1s_side_y(b2 - h[1], h[2] - h[1]);
     b[0] = h[0] + L1S_R * (b2 - h[0]);
     b[1] = b2;
     b[2] = b3;

@@ -1,9 +1,8 @@
 /*
  * The five-point window of shared/docs/window-math.md, sections 2 to 4:
  * pure functions of the slopes h_i = (z_{i+1} - z_i) / (u_{i+1} - u_i).
- * No allocation, no globals, no threads; exact algebra (closed forms per
- * regime, plus a bracketed Newton-bisection that always runs to adjacent
- * doubles where two rational regimes meet).
+ * No allocation, no globals, no threads; exact algebra: closed forms per
+ * regime, no iteration.
  */
 #ifndef L1S_WINDOW_H
 #define L1S_WINDOW_H

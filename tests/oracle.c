@@ -17,7 +17,10 @@ typedef long double ld;
 #define OUTER_WIDTH 0x1p-62L /* window b3, relative to max |h| */
 #define MAX_STEPS 400
 
-static ld sgnl(ld v) { return v > 0 ? 1.0L : (v < 0 ? -1.0L : 0.0L); }
+static ld sgnl(ld v)
+{
+    return v > 0 ? 1.0L : (v < 0 ? -1.0L : 0.0L);
+}
 
 /*
  * g(A, B) from its integral. With t0 = -A/B the root of A + B t: if t0 is
@@ -138,14 +141,11 @@ ld oracle_side_argmin(ld x, ld delta)
     if (x == 0.0L) {
         /* Phi = |y| g(-1, 6) + c |y - delta|: piecewise linear, convex, so
          * a minimiser is one of its two kinks. */
-        return side_value(0.0L, 0.0L, delta) <= side_value(0.0L, delta, delta)
-                   ? 0.0L
-                   : delta;
+        return side_value(0.0L, 0.0L, delta) <= side_value(0.0L, delta, delta) ? 0.0L : delta;
     }
     /* The kink of c |y - delta| first: it is the minimiser iff 0 is in the
      * subdifferential there. */
-    if (side_dy(x, delta, delta, -1) <= 0.0L &&
-        side_dy(x, delta, delta, +1) >= 0.0L)
+    if (side_dy(x, delta, delta, -1) <= 0.0L && side_dy(x, delta, delta, +1) >= 0.0L)
         return delta;
     ld s = fabsl(x);
     ld lo = -4.0L * s, hi = 4.0L * s;
@@ -194,11 +194,11 @@ ld oracle_side_slope(ld x, ld delta, int dir)
 typedef ld (*slope_fn)(const void *ctx, ld x, int dir);
 
 typedef struct problem {
-    slope_fn slope;  /* one-sided derivative of the convex function */
+    slope_fn slope; /* one-sided derivative of the convex function */
     const void *ctx;
-    ld jump[2];      /* the only points where the derivative may jump */
-    ld span;         /* a length scale for brackets (> 0) */
-    ld width;        /* bisection stops at this bracket width */
+    ld jump[2]; /* the only points where the derivative may jump */
+    ld span;    /* a length scale for brackets (> 0) */
+    ld width;   /* bisection stops at this bracket width */
 } problem;
 
 static int geq(const problem *p, ld x, ld thr)
@@ -374,8 +374,7 @@ ld oracle_window_min_fixed(const double h[4], ld b3)
 {
     window w = window_of(h);
     free_init();
-    return oracle_side_min(b3 - w.h2, w.h1 - w.h2) +
-           oracle_side_min(b3 - w.h3, w.h4 - w.h3);
+    return oracle_side_min(b3 - w.h2, w.h1 - w.h2) + oracle_side_min(b3 - w.h3, w.h4 - w.h3);
 }
 
 ld oracle_window_slope(const double h[4], ld b3, int dir)
@@ -422,8 +421,7 @@ int oracle_window_exact(const double h[4], double *value)
     ld m = ((ld)h[1] + (ld)h[2]) / 2.0L;
     /* F' monotone: F'((m-d)-) >= -tol and F'((m+d)+) <= tol bound |F'| by
      * tol on the whole of [m - d, m + d]. */
-    if (oracle_window_slope(h, m - d, -1) >= -tol &&
-        oracle_window_slope(h, m + d, +1) <= tol) {
+    if (oracle_window_slope(h, m - d, -1) >= -tol && oracle_window_slope(h, m + d, +1) <= tol) {
         *value = (h[1] + h[2]) / 2;
         return 1;
     }
@@ -496,9 +494,15 @@ static ld short_min(const double *h, int n)
     return short_value(&q, b2);
 }
 
-ld oracle_min3(const double h[2]) { return short_min(h, 3); }
+ld oracle_min3(const double h[2])
+{
+    return short_min(h, 3);
+}
 
-ld oracle_min4(const double h[3]) { return short_min(h, 4); }
+ld oracle_min4(const double h[3])
+{
+    return short_min(h, 4);
+}
 
 /* ---- deterministic test randomness ------------------------------------- */
 

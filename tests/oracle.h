@@ -53,8 +53,7 @@ long double oracle_window_slope(const double h[4], long double b3, int dir);
 /* The tie-broken middle derivative clamp((h2 + h3)/2, alpha1, alpha2). */
 long double oracle_window_b3(const double h[4]);
 /* The minimiser set [alpha1, alpha2] of F. */
-void oracle_window_set(const double h[4], long double *alpha1,
-                       long double *alpha2);
+void oracle_window_set(const double h[4], long double *alpha1, long double *alpha2);
 /* min over all b of E (= F at oracle_window_b3). */
 long double oracle_window_min(const double h[4]);
 
@@ -78,9 +77,9 @@ typedef struct oracle_rng {
 
 void oracle_rng_seed(oracle_rng *g, unsigned long long seed);
 unsigned long long oracle_rng_next(oracle_rng *g);
-double oracle_rng_uniform(oracle_rng *g);            /* [0, 1) */
+double oracle_rng_uniform(oracle_rng *g);                   /* [0, 1) */
 double oracle_rng_range(oracle_rng *g, double a, double b); /* [a, b) */
-int oracle_rng_int(oracle_rng *g, int lo, int hi);   /* lo..hi inclusive */
-double oracle_rng_gauss(oracle_rng *g);              /* N(0, 1) */
+int oracle_rng_int(oracle_rng *g, int lo, int hi);          /* lo..hi inclusive */
+double oracle_rng_gauss(oracle_rng *g);                     /* N(0, 1) */
 
 #endif

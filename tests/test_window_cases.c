@@ -7,9 +7,9 @@
  * never from the code under test.
  */
 #include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -48,8 +48,7 @@ static double pow10u(oracle_rng *g, double lo, double hi)
 }
 
 /* Prints one failure (at most MAX_PRINTED per test) and returns 1. */
-static int failure(const char *what, const double h[4], const double b[5],
-                   const char *fmt, ...)
+static int failure(const char *what, const double h[4], const double b[5], const char *fmt, ...)
 {
     if (printed++ < MAX_PRINTED) {
         char line[512];
@@ -59,8 +58,7 @@ static int failure(const char *what, const double h[4], const double b[5],
         va_end(ap);
         print_message("FAIL %s\n  h = {%.17g, %.17g, %.17g, %.17g}\n"
                       "  b = {%.17g, %.17g, %.17g, %.17g, %.17g}\n  %s\n",
-                      what, h[0], h[1], h[2], h[3], b[0], b[1], b[2], b[3],
-                      b[4], line);
+                      what, h[0], h[1], h[2], h[3], b[0], b[1], b[2], b[3], b[4], line);
     }
     return 1;
 }
@@ -70,20 +68,19 @@ static void print_uz(const double u[5], const double z[5])
     if (printed <= MAX_PRINTED)
         print_message("  u = {%.17g, %.17g, %.17g, %.17g, %.17g}\n"
                       "  z = {%.17g, %.17g, %.17g, %.17g, %.17g}\n",
-                      u[0], u[1], u[2], u[3], u[4], z[0], z[1], z[2], z[3],
-                      z[4]);
+                      u[0], u[1], u[2], u[3], u[4], z[0], z[1], z[2], z[3], z[4]);
 }
 
 /* Exact equality of the listed derivatives (mask bit i: b_{i+1}) with want. */
-static int expect_exact(const char *what, const double h[4], const double b[5],
-                        unsigned mask, const double want[5])
+static int expect_exact(const char *what, const double h[4], const double b[5], unsigned mask,
+                        const double want[5])
 {
     int bad = 0;
     for (int i = 0; i < 5; i++)
         if ((mask >> i) & 1u)
             if (!(b[i] == want[i]))
-                bad |= failure(what, h, b, "b%d = %.17g, expected exactly %.17g",
-                               i + 1, b[i], want[i]);
+                bad |= failure(what, h, b, "b%d = %.17g, expected exactly %.17g", i + 1, b[i],
+                               want[i]);
     return bad;
 }
 
@@ -91,9 +88,9 @@ static int expect_exact(const char *what, const double h[4], const double b[5],
 
 typedef struct example {
     double u[5], z[5];
-    double b3;  /* the doc's 40-digit reference, to 15 digits */
-    int exact;  /* b3 is exactly this value by structure (Lemma 2, or
-                   (h2 + h3)/2 inside a flat set) */
+    double b3; /* the doc's 40-digit reference, to 15 digits */
+    int exact; /* b3 is exactly this value by structure (Lemma 2, or
+                  (h2 + h3)/2 inside a flat set) */
 } example;
 
 static const example EXAMPLES[] = {
@@ -103,26 +100,14 @@ static const example EXAMPLES[] = {
     {{0, 1, 2, 3, 4}, {1, 0, 0, 0, 1}, 0, 1},
     {{0, 1, 3, 4, 6}, {0, 1, 0, 1, 0}, 0.25, 1},
     {{0, 0.5, 2, 2.5, 5}, {3, 1, 4, 1, 5}, -2, 1},
-    {{0, 0.686, 1.434, 1.813, 3.608},
-     {-0.908, -2.237, -0.892, -1.06, 0.096},
-     0.677428287217982,
-     0},
-    {{0, 0.86, 1.896, 3.43, 4.517},
-     {-0.406, 0.35, -0.759, 0.87, 0.617},
-     -0.0042668623177099,
-     0},
+    {{0, 0.686, 1.434, 1.813, 3.608}, {-0.908, -2.237, -0.892, -1.06, 0.096}, 0.677428287217982, 0},
+    {{0, 0.86, 1.896, 3.43, 4.517}, {-0.406, 0.35, -0.759, 0.87, 0.617}, -0.0042668623177099, 0},
     {{0, 1.603, 2.583, 3.264, 4.062},
      {-0.386, -0.204, 1.134, -0.593, -0.267},
      -0.371430598654044,
      0},
-    {{0, 0.319, 1.196, 3.073, 4.922},
-     {-1.431, 0.595, -1.193, 0.032, 0.465},
-     0.0720597387021321,
-     0},
-    {{0, 0.222, 0.89, 1.38, 2.343},
-     {-1.309, -1.093, -0.378, -1.133, 1.675},
-     0.935242996061589,
-     0},
+    {{0, 0.319, 1.196, 3.073, 4.922}, {-1.431, 0.595, -1.193, 0.032, 0.465}, 0.0720597387021321, 0},
+    {{0, 0.222, 0.89, 1.38, 2.343}, {-1.309, -1.093, -0.378, -1.133, 1.675}, 0.935242996061589, 0},
     {{0, 1.163, 1.989, 2.822, 3.506},
      {-0.347, 1.014, -0.082, -0.353, -0.562},
      -0.392315044378638,
@@ -141,18 +126,15 @@ static void test_doc_examples(void **state)
         l1s_window5(h, b);
         double tol = 1e-13 * fabs(e->b3);
         if (!(fabs(b[2] - e->b3) <= tol) || (e->exact && !(b[2] == e->b3))) {
-            bad |= failure("doc example", h, b,
-                           "row %zu: b3 = %.17g, doc %.15g", k + 1, b[2],
-                           e->b3);
+            bad |=
+                failure("doc example", h, b, "row %zu: b3 = %.17g, doc %.15g", k + 1, b[2], e->b3);
             print_uz(e->u, e->z);
         }
         /* The oracle must reproduce the doc too (a check of the oracle). */
         long double bo = oracle_window_b3(h);
-        if (!(fabsl(bo - e->b3) <= 1e-13L * fabsl((long double)e->b3) +
-                                       1e-15L * max_abs(h, 4)))
+        if (!(fabsl(bo - e->b3) <= 1e-13L * fabsl((long double)e->b3) + 1e-15L * max_abs(h, 4)))
             bad |= failure("oracle disagrees with the doc", h, b,
-                           "row %zu: oracle %.17Lg, doc %.15g", k + 1, bo,
-                           e->b3);
+                           "row %zu: oracle %.17Lg, doc %.15g", k + 1, bo, e->b3);
     }
     assert_int_equal(bad, 0);
 }
@@ -168,20 +150,16 @@ static void test_oracle_constants(void **state)
     assert_true(fabsl(oracle_free_c() - c) <= 1e-17L);
     assert_true(fabsl(oracle_free_r() - r) <= 1e-17L);
     /* Section 3: the clamp interval of y* and the constant regimes. */
-    assert_true(fabsl(oracle_side_argmin(1.0L, 100.0L) - (1.0L / K - 1.0L)) <=
-                1e-17L);
-    assert_true(fabsl(oracle_side_argmin(1.0L, -100.0L) + (1.0L / K + 1.0L)) <=
-                1e-17L);
-    assert_true(fabsl(oracle_side_slope(1.0L, 100.0L, 1) - 8.0L * K / 3.0L) <=
-                1e-17L);
+    assert_true(fabsl(oracle_side_argmin(1.0L, 100.0L) - (1.0L / K - 1.0L)) <= 1e-17L);
+    assert_true(fabsl(oracle_side_argmin(1.0L, -100.0L) + (1.0L / K + 1.0L)) <= 1e-17L);
+    assert_true(fabsl(oracle_side_slope(1.0L, 100.0L, 1) - 8.0L * K / 3.0L) <= 1e-17L);
     assert_true(fabsl(oracle_side_slope(1.0L, -100.0L, 1)) <= 1e-17L);
     assert_true(fabsl(oracle_side_slope(1.0L, -1.0L, 1) - 1.0L) <= 1e-17L);
     assert_true(fabsl(oracle_side_min(1.0L, 0.0L) - 5.0L / 3.0L) <= 1e-17L);
     /* Section 4: F' -> +-10/3 far away. */
     const double h[4] = {0.3, -1.0, 2.0, 0.5};
     assert_true(fabsl(oracle_window_slope(h, 1e9L, 1) - 10.0L / 3.0L) <= 1e-15L);
-    assert_true(fabsl(oracle_window_slope(h, -1e9L, 1) + 10.0L / 3.0L) <=
-                1e-15L);
+    assert_true(fabsl(oracle_window_slope(h, -1e9L, 1) + 10.0L / 3.0L) <= 1e-15L);
 }
 
 /* ---- the paper's Lemma 2 ------------------------------------------------ */
@@ -209,8 +187,7 @@ static double lemma_offset(oracle_rng *g, double h, double s)
 }
 
 /* One Lemma 2 window: the exact parts plus the oracle on b3. */
-static int lemma_check(const char *what, const double h[4], unsigned mask,
-                       const double want[5])
+static int lemma_check(const char *what, const double h[4], unsigned mask, const double want[5])
 {
     double b[5];
     l1s_window5(h, b);
@@ -220,10 +197,8 @@ static int lemma_check(const char *what, const double h[4], unsigned mask,
     double scale = max_abs(h, 4);
     long double w1 = (long double)h[0] + r * ((long double)b[1] - h[0]);
     long double w5 = (long double)h[3] + r * ((long double)b[3] - h[3]);
-    if (!(fabsl(b[0] - w1) <= 1e-13L * scale) ||
-        !(fabsl(b[4] - w5) <= 1e-13L * scale))
-        bad |= failure(what, h, b, "free ends: oracle b1 %.17Lg, b5 %.17Lg",
-                       w1, w5);
+    if (!(fabsl(b[0] - w1) <= 1e-13L * scale) || !(fabsl(b[4] - w5) <= 1e-13L * scale))
+        bad |= failure(what, h, b, "free ends: oracle b1 %.17Lg, b5 %.17Lg", w1, w5);
     long double bo = oracle_window_b3(h);
     if (!(fabsl(bo - b[2]) <= 1e-12L * scale))
         bad |= failure(what, h, b, "oracle b3 = %.17Lg", bo);
@@ -300,8 +275,7 @@ static void test_exact_zero_trap(void **state)
     int bad = 0;
     oracle_rng g;
     oracle_rng_seed(&g, 0x7A4B0ULL);
-    static const char *const name[3] = {"both clamped low",
-                                        "opposite clamped high",
+    static const char *const name[3] = {"both clamped low", "opposite clamped high",
                                         "opposite linear"};
     static const double kmin[3] = {2.75, 0.73, 0.55};
     static const double kmax[3] = {30.0, 30.0, 1.95};
@@ -337,8 +311,7 @@ static void test_exact_zero_trap(void **state)
                                b[2], m, b[2] - m);
             double v;
             if (oracle_window_exact(h, &v) != 1 || v != m)
-                bad |= failure("oracle: construction is not a flat set", h,
-                               b, "%s", name[kind]);
+                bad |= failure("oracle: construction is not a flat set", h, b, "%s", name[kind]);
         }
     }
     assert_int_equal(bad, 0);
@@ -361,25 +334,21 @@ static void test_heaviside(void **state)
     for (int k = 1; k <= 4; k++) {
         for (int t = 0; t < 200; t++) {
             double u[5], z[5], h[4], b[5];
-            u[0] = (t % 3 == 0) ? 1.6e9 + oracle_rng_int(&g, 0, 1000) / 8.0
-                                : oracle_rng_gauss(&g);
+            u[0] = (t % 3 == 0) ? 1.6e9 + oracle_rng_int(&g, 0, 1000) / 8.0 : oracle_rng_gauss(&g);
             for (int i = 1; i < 5; i++)
-                u[i] = u[i - 1] + ((t % 3 == 0)
-                                       ? oracle_rng_int(&g, 1, 40) / 8.0
-                                       : pow10u(&g, -2.0, 2.0));
+                u[i] = u[i - 1] +
+                       ((t % 3 == 0) ? oracle_rng_int(&g, 1, 40) / 8.0 : pow10u(&g, -2.0, 2.0));
             double a = rsign(&g) * pow10u(&g, -9.0, 12.0);
             double c0 = (t & 1) ? 0.0 : oracle_rng_gauss(&g) * pow10u(&g, -3, 3);
             for (int i = 0; i < 5; i++)
                 z[i] = c0 + (i >= k ? a : 0.0);
             slopes(u, z, h);
             l1s_window5(h, b);
-            if (expect_exact("Heaviside: b != 0 on the flat part", h, b,
-                             zero_mask[k], zero))
+            if (expect_exact("Heaviside: b != 0 on the flat part", h, b, zero_mask[k], zero))
                 print_uz(u, z), bad = 1;
             long double bo = oracle_window_b3(h);
             if (!(fabsl(bo) <= 1e-12L * max_abs(h, 4)))
-                bad |= failure("oracle: Heaviside b3 not 0", h, b,
-                               "oracle %.17Lg", bo);
+                bad |= failure("oracle: Heaviside b3 not 0", h, b, "oracle %.17Lg", bo);
         }
     }
     assert_int_equal(bad, 0);
@@ -400,18 +369,17 @@ static int integer_window(const double u[5], const double z[5], long *count)
     int bad = 0;
     long double bo = oracle_window_b3(h);
     if (!(fabsl(bo - b[2]) <= 1e-12L * scale + 1e-300L))
-        bad |= failure("integer data: b3 differs from the oracle", h, b,
-                       "oracle %.17Lg", bo);
+        bad |= failure("integer data: b3 differs from the oracle", h, b, "oracle %.17Lg", bo);
     double v;
     int kind = oracle_window_exact(h, &v);
     count[kind]++;
     if (kind && !(b[2] == v))
-        bad |= failure("integer data: b3 not exact", h, b,
-                       "kind %d, expected exactly %.17g", kind, v);
+        bad |=
+            failure("integer data: b3 not exact", h, b, "kind %d, expected exactly %.17g", kind, v);
     long double e = oracle_energy(5, b, h), em = oracle_window_min(h);
     if (!(fabsl(e - em) <= 1e-12L * em + 2e-14L * scale))
-        bad |= failure("integer data: E(b) not the minimum", h, b,
-                       "E %.17Lg, oracle min %.17Lg", e, em);
+        bad |= failure("integer data: E(b) not the minimum", h, b, "E %.17Lg, oracle min %.17Lg", e,
+                       em);
     if (bad)
         print_uz(u, z);
     return bad;
@@ -458,15 +426,13 @@ static void random_window(oracle_rng *g, double u[5], double z[5])
         z[i] = oracle_rng_gauss(g);
 }
 
-static int compare(const char *what, const double u[5], const double z[5],
-                   const double h[4], const double b[5], const double want[5],
-                   double scale)
+static int compare(const char *what, const double u[5], const double z[5], const double h[4],
+                   const double b[5], const double want[5], double scale)
 {
     int bad = 0;
     for (int i = 0; i < 5; i++)
         if (!(fabs(b[i] - want[i]) <= 1e-12 * scale)) {
-            bad |= failure(what, h, b, "b%d = %.17g, expected %.17g", i + 1,
-                           b[i], want[i]);
+            bad |= failure(what, h, b, "b%d = %.17g, expected %.17g", i + 1, b[i], want[i]);
             print_uz(u, z);
         }
     return bad;
@@ -486,10 +452,11 @@ static void test_invariance_affine_z(void **state)
         double u[5], z[5], z2[5], h[4], h2[4], b[5], b2[5], want[5];
         double alpha, beta, gamma;
         if (k % 3 == 2) {
-            for (int i = 0; i < 5; i++) {
-                u[i] = i == 0 ? 0.0 : u[i - 1] + oracle_rng_int(&g, 1, 2);
+            u[0] = 0.0;
+            for (int i = 1; i < 5; i++)
+                u[i] = u[i - 1] + oracle_rng_int(&g, 1, 2);
+            for (int i = 0; i < 5; i++)
                 z[i] = oracle_rng_int(&g, -2, 2);
-            }
             alpha = rsign(&g) * ldexp(1.0, oracle_rng_int(&g, -4, 4));
             beta = oracle_rng_int(&g, -8, 8);
             gamma = oracle_rng_int(&g, -100, 100);
@@ -508,8 +475,7 @@ static void test_invariance_affine_z(void **state)
         for (int i = 0; i < 5; i++)
             want[i] = alpha * b[i] + beta;
         double scale = fmax(max_abs(h2, 4), fabs(alpha) * max_abs(h, 4));
-        bad |= compare("z -> alpha z + beta u + gamma", u, z2, h2, b2, want,
-                       scale);
+        bad |= compare("z -> alpha z + beta u + gamma", u, z2, h2, b2, want, scale);
     }
     assert_int_equal(bad, 0);
 }
@@ -525,8 +491,7 @@ static void test_invariance_u(void **state)
     for (int k = 0; k < 3000; k++) {
         double u[5], z[5], u2[5], h[4], h2[4], b[5], b2[5], want[5];
         random_window(&g, u, z);
-        double s = (k & 1) ? pow10u(&g, -3.0, 3.0)
-                           : ldexp(1.0, oracle_rng_int(&g, -10, 10));
+        double s = (k & 1) ? pow10u(&g, -3.0, 3.0) : ldexp(1.0, oracle_rng_int(&g, -10, 10));
         /* t on the scale of s u, so that the new gaps s du are not
          * swamped by the rounding of a large offset. */
         double t = s * oracle_rng_gauss(&g) * 10.0;
@@ -555,10 +520,11 @@ static void test_invariance_mirror(void **state)
     for (int k = 0; k < 3000; k++) {
         double u[5], z[5], u2[5], z2[5], h[4], h2[4], b[5], b2[5], want[5];
         if (k % 3 == 2) {
-            for (int i = 0; i < 5; i++) {
-                u[i] = i == 0 ? 0.0 : u[i - 1] + oracle_rng_int(&g, 1, 3);
+            u[0] = 0.0;
+            for (int i = 1; i < 5; i++)
+                u[i] = u[i - 1] + oracle_rng_int(&g, 1, 3);
+            for (int i = 0; i < 5; i++)
                 z[i] = oracle_rng_int(&g, -2, 2);
-            }
         } else {
             random_window(&g, u, z);
         }
@@ -576,8 +542,7 @@ static void test_invariance_mirror(void **state)
         }
         bad |= compare("mirror", u2, z2, h2, b2, want, max_abs(h, 4));
     }
-    print_message("mirror: %ld of 15000 derivatives not bitwise mirrored\n",
-                  not_bitwise);
+    print_message("mirror: %ld of 15000 derivatives not bitwise mirrored\n", not_bitwise);
     assert_int_equal(bad, 0);
 }
 

@@ -8,9 +8,9 @@
  * A failure prints the window with %.17g so it can be reproduced.
  */
 #include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -42,11 +42,16 @@ enum {
     D_COUNT
 };
 
-static const char *const dist_name[D_COUNT] = {
-    "gauss values, uniform gaps", "random walk",       "small integers",
-    "Heaviside steps",            "spikes",            "plateaus",
-    "log-uniform gaps",           "scales 1e-9..1e12", "timestamps 1.6e9",
-    "near-linear"};
+static const char *const dist_name[D_COUNT] = {"gauss values, uniform gaps",
+                                               "random walk",
+                                               "small integers",
+                                               "Heaviside steps",
+                                               "spikes",
+                                               "plateaus",
+                                               "log-uniform gaps",
+                                               "scales 1e-9..1e12",
+                                               "timestamps 1.6e9",
+                                               "near-linear"};
 
 static double pow10u(oracle_rng *g, double lo, double hi)
 {
@@ -173,20 +178,18 @@ static double max_abs(const double *v, int n)
 
 static int printed;
 
-static void print_window(const char *dist, const win *w, const double h[4],
-                         const double b[5])
+static void print_window(const char *dist, const win *w, const double h[4], const double b[5])
 {
     print_message("  [%s]\n  u = {%.17g, %.17g, %.17g, %.17g, %.17g}\n"
                   "  z = {%.17g, %.17g, %.17g, %.17g, %.17g}\n"
                   "  h = {%.17g, %.17g, %.17g, %.17g}\n"
                   "  b = {%.17g, %.17g, %.17g, %.17g, %.17g}\n",
-                  dist, w->u[0], w->u[1], w->u[2], w->u[3], w->u[4], w->z[0],
-                  w->z[1], w->z[2], w->z[3], w->z[4], h[0], h[1], h[2], h[3],
-                  b[0], b[1], b[2], b[3], b[4]);
+                  dist, w->u[0], w->u[1], w->u[2], w->u[3], w->u[4], w->z[0], w->z[1], w->z[2],
+                  w->z[3], w->z[4], h[0], h[1], h[2], h[3], b[0], b[1], b[2], b[3], b[4]);
 }
 
-static void report_failure(const char *what, const char *dist, const win *w,
-                 const double h[4], const double b[5], const char *fmt, ...)
+static void report_failure(const char *what, const char *dist, const win *w, const double h[4],
+                           const double b[5], const char *fmt, ...)
 {
     if (printed++ >= MAX_PRINTED)
         return;
@@ -217,8 +220,8 @@ static int check_window(const char *dist, const win *w, long *exact_count)
     int bad = 0;
 
     if (!(b3 == b[2]) && !(b3 != b3 && b[2] != b[2])) {
-        report_failure("l1s_window5 b[2] != l1s_window_b3", dist, w, h, b,
-             "l1s_window_b3 = %.17g", b3);
+        report_failure("l1s_window5 b[2] != l1s_window_b3", dist, w, h, b, "l1s_window_b3 = %.17g",
+                       b3);
         bad = 1;
     }
 
@@ -229,9 +232,9 @@ static int check_window(const char *dist, const win *w, long *exact_count)
         long double a1, a2;
         oracle_window_set(h, &a1, &a2);
         report_failure("b3 differs from the oracle", dist, w, h, b,
-             "oracle b3 = %.17Lg, minimiser set [%.17Lg, %.17Lg], "
-             "|diff| = %.3Lg, tol = %.3g",
-             b3o, a1, a2, fabsl((long double)b[2] - b3o), tol_b3);
+                       "oracle b3 = %.17Lg, minimiser set [%.17Lg, %.17Lg], "
+                       "|diff| = %.3Lg, tol = %.3g",
+                       b3o, a1, a2, fabsl((long double)b[2] - b3o), tol_b3);
         bad = 1;
     }
 
@@ -242,9 +245,9 @@ static int check_window(const char *dist, const win *w, long *exact_count)
     exact_count[kind]++;
     if (kind != 0 && !(b[2] == exact)) {
         report_failure("b3 not exact", dist, w, h, b,
-             "kind %d (1: (h2+h3)/2 in a flat set, 2: h2, 3: h3): "
-             "expected exactly %.17g, got %.17g",
-             kind, exact, b[2]);
+                       "kind %d (1: (h2+h3)/2 in a flat set, 2: h2, 3: h3): "
+                       "expected exactly %.17g, got %.17g",
+                       kind, exact, b[2]);
         bad = 1;
     }
 
@@ -253,8 +256,8 @@ static int check_window(const char *dist, const win *w, long *exact_count)
     long double e_fix = oracle_window_min_fixed(h, (long double)b[2]);
     if (!(fabsl(e_src - e_fix) <= energy_tol(e_fix, scale))) {
         report_failure("E(b) is not the minimum of E with b3 fixed", dist, w, h, b,
-             "E(b) = %.17Lg, oracle min with b3 fixed = %.17Lg, diff %.3Lg",
-             e_src, e_fix, e_src - e_fix);
+                       "E(b) = %.17Lg, oracle min with b3 fixed = %.17Lg, diff %.3Lg", e_src, e_fix,
+                       e_src - e_fix);
         bad = 1;
     }
 
@@ -264,19 +267,16 @@ static int check_window(const char *dist, const win *w, long *exact_count)
     long double r = oracle_free_r();
     long double x_l = (long double)b[2] - h[1], x_r = (long double)b[2] - h[2];
     long double want[5];
-    want[1] = (long double)h[1] +
-              oracle_side_argmin(x_l, (long double)h[0] - h[1]);
-    want[3] = (long double)h[2] +
-              oracle_side_argmin(x_r, (long double)h[3] - h[2]);
+    want[1] = (long double)h[1] + oracle_side_argmin(x_l, (long double)h[0] - h[1]);
+    want[3] = (long double)h[2] + oracle_side_argmin(x_r, (long double)h[3] - h[2]);
     want[0] = (long double)h[0] + r * ((long double)b[1] - h[0]);
     want[4] = (long double)h[3] + r * ((long double)b[3] - h[3]);
     for (int i = 0; i < 5; i++) {
         if (i == 2)
             continue;
-        if (!(fabsl((long double)b[i] - want[i]) <= 1e-12L * scale +
-                                                        1e-300L)) {
-            report_failure("side derivative differs from the oracle's minimiser", dist,
-                 w, h, b, "b%d = %.17g, oracle %.17Lg", i + 1, b[i], want[i]);
+        if (!(fabsl((long double)b[i] - want[i]) <= 1e-12L * scale + 1e-300L)) {
+            report_failure("side derivative differs from the oracle's minimiser", dist, w, h, b,
+                           "b%d = %.17g, oracle %.17Lg", i + 1, b[i], want[i]);
             bad = 1;
         }
     }
@@ -287,14 +287,13 @@ static int check_window(const char *dist, const win *w, long *exact_count)
     long double tol_e = energy_tol(e_min, scale);
     if (!(e_src <= e_min + tol_e)) {
         report_failure("E(b) above the oracle's minimum of E", dist, w, h, b,
-             "E(b) = %.17Lg, oracle min %.17Lg (b3 %.17Lg), diff %.3Lg",
-             e_src, e_min, b3o, e_src - e_min);
+                       "E(b) = %.17Lg, oracle min %.17Lg (b3 %.17Lg), diff %.3Lg", e_src, e_min,
+                       b3o, e_src - e_min);
         bad = 1;
     }
     if (!(e_fix >= e_min - tol_e) || !(e_src >= e_fix - tol_e)) {
-        report_failure("oracle inconsistency (a value below the oracle's minimum)",
-             dist, w, h, b, "E(b) = %.17Lg, min fixed %.17Lg, min %.17Lg",
-             e_src, e_fix, e_min);
+        report_failure("oracle inconsistency (a value below the oracle's minimum)", dist, w, h, b,
+                       "E(b) = %.17Lg, min fixed %.17Lg, min %.17Lg", e_src, e_fix, e_min);
         bad = 1;
     }
     return bad;
@@ -318,15 +317,43 @@ static void test_random_windows(void **state)
             total++;
         }
         if (f)
-            print_message("%-28s %ld of %d windows failed\n", dist_name[d], f,
-                          PER_DIST);
+            print_message("%-28s %ld of %d windows failed\n", dist_name[d], f, PER_DIST);
         failures += f;
     }
     print_message("%ld windows, %.2f s; exact answers checked: (h2+h3)/2 "
                   "in a flat set %ld, h2 %ld, h3 %ld; tolerance only %ld\n",
-                  total, (double)(clock() - t0) / CLOCKS_PER_SEC,
-                  exact_count[1], exact_count[2], exact_count[3],
-                  exact_count[0]);
+                  total, (double)(clock() - t0) / CLOCKS_PER_SEC, exact_count[1], exact_count[2],
+                  exact_count[3], exact_count[0]);
+    assert_int_equal(failures, 0);
+}
+
+/* Slopes from 1e-300 to 1e300 (normal doubles): the method is homogeneous,
+ * so nothing may overflow or underflow (section 7: very large and very small
+ * scales). Kept separate from the distributions above so that a range
+ * limitation shows up as its own failure. */
+static void test_extreme_scales(void **state)
+{
+    (void)state;
+    oracle_rng g;
+    oracle_rng_seed(&g, SEED + 2);
+    printed = 0;
+    long failures = 0, exact_count[4] = {0, 0, 0, 0};
+    for (int e = -300; e <= 300; e += 10) {
+        long f = 0;
+        char name[64];
+        snprintf(name, sizeof name, "extreme scale 1e%d", e);
+        for (int k = 0; k < 40; k++) {
+            win w;
+            uniform_gaps(&g, &w, 0.5, 1.5);
+            double sz = pow(10.0, (double)e);
+            for (int i = 0; i < 5; i++)
+                w.z[i] = sz * oracle_rng_gauss(&g);
+            f += check_window(name, &w, exact_count);
+        }
+        if (f)
+            print_message("%-28s %ld of 40 windows failed\n", name, f);
+        failures += f;
+    }
     assert_int_equal(failures, 0);
 }
 
@@ -387,8 +414,7 @@ static int check_short4(const double h[3])
             print_message("FAIL n=4 mirror: h = {%.17g, %.17g, %.17g}, b = "
                           "{%.17g, %.17g, %.17g, %.17g}, b'%d = %.17g, -b%d = "
                           "%.17g\n",
-                          h[0], h[1], h[2], b[0], b[1], b[2], b[3], i + 1,
-                          bm[i], 4 - i, -b[3 - i]);
+                          h[0], h[1], h[2], b[0], b[1], b[2], b[3], i + 1, bm[i], 4 - i, -b[3 - i]);
             bad = 1;
         }
     return bad;
@@ -416,8 +442,7 @@ static void test_short_sequences(void **state)
             }
         }
     }
-    print_message("short sequences: %.2f s\n",
-                  (double)(clock() - t0) / CLOCKS_PER_SEC);
+    print_message("short sequences: %.2f s\n", (double)(clock() - t0) / CLOCKS_PER_SEC);
     assert_int_equal(failures, 0);
 }
 
@@ -425,6 +450,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_windows),
+        cmocka_unit_test(test_extreme_scales),
         cmocka_unit_test(test_short_sequences),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
