@@ -256,10 +256,10 @@ static size_t find_seg(const l1s_curve *cv, double x, size_t hint)
         if (hint + 1 == last || x < u[hint + 2])
             return hint + 1;
     }
+    /* (Tests, not casts, bound the bucket: gb may be NaN or infinite when
+     * the domain is subnormally short.) */
     double gb = (x - u[0]) * cv->grid_scale;
-    size_t g = gb > 0.0 ? (size_t)gb : 0;
-    if (g > last)
-        g = last;
+    size_t g = gb > 0.0 ? (gb < (double)last ? (size_t)gb : last) : 0;
     size_t lo = cv->grid[g], hi = cv->grid[g + 1];
     /* Rounding of the bucket may be off by one: widen if so. */
     if (u[lo] > x)
@@ -284,7 +284,8 @@ static double local_s(const l1s_curve *cv, size_t seg, double x)
     if (x >= cv->u[seg + 1])
         return 1.0; /* du * (1 / du) need not round to 1 */
     double s = (x - cv->u[seg]) * cv->inv_du[seg];
-    return s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+    /* NaN (0 * inf, a subnormal du) counts as the left end. */
+    return s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0;
 }
 
 /* Position and derivatives 0..nd at x in segment seg: out (nd + 1) x d. */
@@ -338,15 +339,31 @@ l1s_status l1s_curve_eval(const l1s_curve *curve, size_t count, const double *t,
     if (!t || !out)
         return L1S_ERR_NULL;
     size_t block = ((size_t)nderiv + 1) * curve->d, hint = 0;
-    for (size_t k = 0; k < count; k++) {
-        double x;
-        if (!map_param(curve, t[k], &x)) {
-            if (bad_index)
-                *bad_index = k;
-            return L1S_ERR_DOMAIN;
+    size_t width = (size_t)curve->deg + 1;
+    /* Batches: locate all points of a batch first (and prefetch their
+     * segments), then evaluate, so the cache misses of random parameters
+     * overlap instead of queueing behind each evaluation. */
+    enum { BATCH = 32 };
+    double xs[BATCH];
+    size_t segs[BATCH];
+    for (size_t k0 = 0; k0 < count; k0 += BATCH) {
+        size_t m = count - k0 < BATCH ? count - k0 : BATCH;
+        for (size_t k = 0; k < m; k++) {
+            if (!map_param(curve, t[k0 + k], &xs[k])) {
+                if (bad_index)
+                    *bad_index = k0 + k;
+                return L1S_ERR_DOMAIN;
+            }
+            segs[k] = hint = find_seg(curve, xs[k], hint);
+#if defined(__GNUC__)
+            const double *row = curve->rows + hint * curve->d * width;
+            __builtin_prefetch(row);
+            __builtin_prefetch(row + curve->d * width - 1);
+            __builtin_prefetch(curve->inv_du + hint);
+#endif
         }
-        hint = find_seg(curve, x, hint);
-        eval_at(curve, hint, x, nderiv, out + k * block);
+        for (size_t k = 0; k < m; k++)
+            eval_at(curve, segs[k], xs[k], nderiv, out + (k0 + k) * block);
     }
     return L1S_OK;
 }
@@ -429,10 +446,12 @@ l1s_status l1s_curve_curvature(const l1s_curve *curve, size_t count, const doubl
  * halves once that sum differs from the panel's value by at most tol; the
  * 10-point rule is exact to degree 19, so on a smooth speed the halves are
  * some 2^20 times more accurate than the parent and the accepted error is far
- * below tol. l1s_curve_length sets tol = 1e-13 of the segment's length,
- * giving a relative accuracy of about 1e-13 (measured: the tests reach
- * 1e-14 on polynomial curves). Where p' vanishes (a cusp) the speed has a
- * kink; bisection isolates it and the depth cap bounds the work there.
+ * below tol. l1s_curve_length sets tol = 1e-13 of each segment's length
+ * and sums the segments with compensation: relative accuracy about 1e-13,
+ * inside the header's 1e-12 (measured: 1e-14 on a parabola against its
+ * closed form). Where p' vanishes (a cusp) the speed has a kink; bisection
+ * isolates it, and the depth cap and a panel budget bound the work there.
+ * A smooth segment costs 30 speed evaluations.
  */
 static const double gl_x[5] = {0.1488743389816312108848260, 0.4333953941292471907992659,
                                0.6794095682990244062343274, 0.8650633666889845107320967,

@@ -48,6 +48,21 @@ static inline void l1s_hermite_load(int order, const double *row, double *w)
         w[k] = row[k];
 }
 
+/* One de Casteljau level: w[k] = r w[k] + s w[k+1], k < p. The right
+ * neighbour rides in a register: written as the plain in-place loop,
+ * compilers vectorise it with pairs of loads that straddle the previous
+ * level's pair stores, and every such load stalls on store forwarding (three
+ * times slower in measurements). */
+static inline void l1s_hermite_level(int p, double r, double s, double *w)
+{
+    double right = w[p];
+    for (int k = p - 1; k >= 0; k--) {
+        double left = w[k];
+        w[k] = r * left + s * right;
+        right = left;
+    }
+}
+
 /*
  * Evaluates one row at s in [0, 1]: res[j * res_stride] receives the j-th
  * derivative in s times scale[j], j = 0..nderiv (nderiv <= N; scale[0] is
@@ -66,13 +81,18 @@ static inline void l1s_hermite_eval(int order, const double *row, double s, int 
         /* p + 1 points are left: they give the p-th derivative. */
         if (p <= nderiv) {
             memcpy(q, w, (size_t)(p + 1) * sizeof(double));
-            for (int l = p; l >= 1; l--)
-                for (int k = 0; k < l; k++)
-                    q[k] = q[k + 1] - q[k];
+            for (int l = p; l >= 1; l--) {
+                /* q[k] = q[k+1] - q[k], k < l, the same way as a level. */
+                double right = q[l];
+                for (int k = l - 1; k >= 0; k--) {
+                    double left = q[k];
+                    q[k] = right - left;
+                    right = left;
+                }
+            }
             res[(size_t)p * res_stride] = q[0] * scale[p];
         }
-        for (int k = 0; k < p; k++)
-            w[k] = r * w[k] + s * w[k + 1];
+        l1s_hermite_level(p, r, s, w);
     }
     res[0] = row[0] + w[0];
 }
@@ -85,8 +105,7 @@ static inline double l1s_hermite_dds(int order, const double *row, double s)
     double r = 1.0 - s;
     l1s_hermite_load(order, row, w);
     for (int p = n; p >= 2; p--)
-        for (int k = 0; k < p; k++)
-            w[k] = r * w[k] + s * w[k + 1];
+        l1s_hermite_level(p, r, s, w);
     return (double)n * (w[1] - w[0]);
 }
 

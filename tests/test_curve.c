@@ -367,6 +367,26 @@ static void test_segment_end_rounding(void **state)
     l1s_curve_free(cv);
 }
 
+/* A segment of subnormal length (1 / du overflows): its ends still give the
+ * knots' data, and the rest of the curve is unaffected. */
+static void test_tiny_segment(void **state)
+{
+    (void)state;
+    double u[3] = {0.0, 0x1p-1074, 1.0}, D[2 * 3] = {1.0, 2.0, -1.0, 0.5, -0.5, 0.25};
+    for (int closed = 0; closed <= 1; closed++) {
+        l1s_curve *cv;
+        assert_int_equal(l1s_curve_from_derivs(&cv, 3, 1, 1, closed, u, 2.0, D), L1S_OK);
+        double t[4] = {0.0, 0x1p-1074, 0.5, 1.0}, out[4 * 2];
+        assert_int_equal(l1s_curve_eval(cv, 4, t, 1, out, NULL), L1S_OK);
+        /* t[0], t[1], t[3] are knots 0, 1, 2. */
+        assert_true(out[0] == D[0] && out[1] == D[3]);
+        assert_true(out[2] == D[1] && out[3] == D[4]);
+        assert_true(out[6] == D[2] && out[7] == D[5]);
+        assert_true(isfinite(out[4]) && isfinite(out[5]));
+        l1s_curve_free(cv);
+    }
+}
+
 /* ---------------------------------------------------------------------- */
 /* Independent reference                                                   */
 
@@ -653,6 +673,7 @@ int main(void)
         cmocka_unit_test(test_hermite_conditions),
         cmocka_unit_test(test_hermite_unbalanced_at_knots),
         cmocka_unit_test(test_segment_end_rounding),
+        cmocka_unit_test(test_tiny_segment),
         cmocka_unit_test(test_reference),
         cmocka_unit_test(test_reference_offset),
         cmocka_unit_test(test_polynomial_reproduction),
