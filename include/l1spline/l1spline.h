@@ -13,11 +13,16 @@
  *    (j = 1..K): D^j of point i, coordinate c is at [(j-1)*n*d + i*d + c].
  *  - Every fallible call returns an l1s_status. On failure, outputs are
  *    unspecified (but never written out of bounds) and, where a report is
- *    passed, report->index names the first offending point (0-based).
+ *    passed, report->index names the first offending point (0-based; for
+ *    L1S_ERR_TOO_FEW it holds the number of usable points).
+ *  - Inputs and outputs must not overlap. Inputs are only read during the
+ *    call; nothing is retained unless a call says it copies.
  *  - The library never prints, never aborts and never exits.
  *  - Thread safety: every function is reentrant. A curve is immutable after
  *    it is built, so any number of threads may evaluate one curve at once.
- *    A stream must be used by one thread at a time.
+ *    A stream must be used by one thread at a time. Fits may start worker
+ *    threads internally (options.engine, options.threads); they are joined
+ *    before the call returns.
  */
 #ifndef L1SPLINE_L1SPLINE_H
 #define L1SPLINE_L1SPLINE_H
@@ -55,7 +60,7 @@ typedef enum l1s_status {
     L1S_ERR_NOT_INCREASING, /* abscissae / parameters not strictly increasing */
     L1S_ERR_DUPLICATE,      /* two consecutive equal points (parametric) */
     L1S_ERR_PERIOD,         /* closed functional data: last row != first row */
-    L1S_ERR_OVERFLOW,       /* n * d * (K + 1) does not fit in size_t */
+    L1S_ERR_OVERFLOW,       /* n * d * (K + 1) doubles do not fit in size_t bytes */
     L1S_ERR_NOMEM,          /* an allocation failed */
     L1S_ERR_DOMAIN,         /* evaluation outside [u_1, u_n] of an open curve */
     L1S_ERR_ARG,            /* another argument is out of range */
@@ -99,7 +104,10 @@ typedef enum l1s_method {
 } l1s_method;
 
 /* Options of a fit. Always initialise with l1s_options_init, then change the
- * fields you need: fields may be added at the end in later versions. */
+ * fields you need: fields may be added at the end in later versions. The
+ * library reads only the first struct_size bytes (fields beyond them take
+ * their defaults), so a program built against an older header keeps
+ * working. */
 typedef struct l1s_options {
     size_t struct_size;   /* sizeof(l1s_options); set by l1s_options_init */
     int order;            /* K >= 1: derivatives D^1..D^K (default 1) */
@@ -155,7 +163,10 @@ L1S_API l1s_status l1s_fit_functional(size_t n, size_t m, const double *x,
  * report->points rows are written, compacted, and the blocks are of
  * report->points x d. Closed curves: the closing segment joins the last point
  * to the first; a last point equal to the first is the closing repeat: its
- * row gets the first point's derivatives and u_out[n-1] is the period.
+ * row gets the first point's derivatives and u_out[n-1] is the period end.
+ * With the caller's u, a closed curve must end with the closing repeat (its
+ * parameter is where the period ends), else L1S_ERR_PERIOD at index n-1.
+ * Equal consecutive points are allowed with the caller's u (du > 0).
  * Errors: as l1s_fit_functional, plus L1S_ERR_DUPLICATE (with the index of
  * the second of the two equal points).
  */
@@ -206,7 +217,8 @@ L1S_API int l1s_curve_closed(const l1s_curve *curve);
 /* Parameter domain [start, end]; closed: end = start + period. */
 L1S_API double l1s_curve_start(const l1s_curve *curve);
 L1S_API double l1s_curve_end(const l1s_curve *curve);
-/* The knots' parameters (n values), owned by the curve. */
+/* The knots' parameters (n values), owned by the curve and valid until
+ * l1s_curve_free. Accessors return 0 / NULL / NaN for a NULL curve. */
 L1S_API const double *l1s_curve_params(const l1s_curve *curve);
 /* D^j at the knots (n x d, owned by the curve), j = 0..K; NULL otherwise. */
 L1S_API const double *l1s_curve_derivs(const l1s_curve *curve, int j);
@@ -252,9 +264,10 @@ L1S_API l1s_status l1s_curve_sample(const l1s_curve *curve, size_t count,
 /* Streams                                                                 */
 
 /* Receives one finished point: its index (0-based, in order), parameter u
- * and derivs = D^0..D^K ((K+1) x d). Return 0 to go on, non-zero to stop
- * the stream with L1S_ERR_CALLBACK. Called from the thread that pushes or
- * finishes, never concurrently. */
+ * and derivs = D^0..D^K ((K+1) x d, valid only during the call). Return 0 to
+ * go on, non-zero to stop the stream with L1S_ERR_CALLBACK. Called from the
+ * thread that pushes or finishes, never concurrently; it must not call the
+ * stream's functions. */
 typedef int (*l1s_point_fn)(void *user, size_t index, double u,
                             const double *derivs);
 
@@ -267,9 +280,12 @@ L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d,
                                      const l1s_options *options,
                                      l1s_point_fn callback, void *user);
 
-/* Pushes count points (count x d). Finished points are delivered through
- * the callback before the call returns or in later calls. After a failure
- * every later call returns the same status. */
+/* Pushes count points (count x d; copied, the array may be reused at once).
+ * Finished points are delivered through the callback before the call
+ * returns or in later calls. Errors: L1S_ERR_NOT_FINITE, L1S_ERR_DUPLICATE
+ * (l1s_stream_error_index names the point), L1S_ERR_CALLBACK, L1S_ERR_NOMEM,
+ * L1S_ERR_STATE after finish. After a failure every later call returns the
+ * same status. */
 L1S_API l1s_status l1s_stream_push(l1s_stream *stream, size_t count,
                                    const double *points);
 
