@@ -41,12 +41,22 @@
  * |slope| (the functional is homogeneous of degree one), and M_j is solved for
  * in units of 1 / (mean length of the intervals at knot j).
  *
+ * Solving: glp_interior first. Its answer is taken when GLPK calls it
+ * optimal, or, when it stops short (numerical instability, slow convergence:
+ * common from n ~ 1e4 on, a hair above its own gap test of 1e-8), when a
+ * duality-gap certificate computed here (certified_gap) bounds its distance
+ * to the optimum by L1S_GLOBAL_GAP relative. Else the dual simplex solves the
+ * LP from scratch (slow: ~500 s at n = 1e4); if it fails too, the call fails.
+ * The interior point converges towards the centre of the optimal face, so
+ * where the minimiser is not unique (small eps) it is one of them.
+ *
  * report->solver_status: GLP_OPT (5) on success; on failure the solution
  * status of the last solve (GLP_UNDEF, GLP_FEAS, GLP_INFEAS, GLP_NOFEAS,
  * GLP_UNBND), or minus the solver's return code when it returned one (e.g.
  * -GLP_EITLIM), or L1S_GLOBAL_GLPK_ERROR when GLPK raised an internal error
- * (out of memory). solver_iterations: interior-point plus simplex iterations,
- * summed over all LPs of the call.
+ * (out of memory); 0 when the failure came before any solve. On success,
+ * solver_iterations counts interior-point plus simplex iterations, summed
+ * over all LPs of the call.
  *
  * GLPK's environment is per thread (it is built with thread-local storage),
  * so concurrent calls on different threads are independent. If this thread
@@ -57,7 +67,6 @@
 #include <limits.h>
 #include <math.h>
 #include <setjmp.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,12 +87,6 @@
 /* Default midpoint-rule points per interval. */
 #define L1S_GLOBAL_DEFAULT_POINTS 8
 
-/* Internal entry with the solver controls the tests use: use_ipm = 0 skips
- * the interior-point method (simplex only), simplex_it_lim > 0 limits the
- * simplex iterations. l1s_global_fit is (s, o, p, deriv, report, 1, 0). */
-l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const double *p,
-                              double *deriv, l1s_report *report, int use_ipm,
-                              int simplex_it_lim);
 
 static l1s_status fail_at(l1s_report *r, l1s_status st, size_t index, size_t column)
 {
@@ -124,10 +127,22 @@ static l1s_status validate(const l1s_seq *s, const l1s_options *o, const double 
         if (i > 0 && !(s->u[i] > s->u[i - 1]))
             return fail_at(r, L1S_ERR_NOT_INCREASING, i, 0);
     }
-    if (s->closed) {
-        double close = s->period - (s->u[s->n - 1] - s->u[0]);
-        if (!isfinite(close) || !(close > 0))
-            return fail_at(r, L1S_ERR_PERIOD, s->n - 1, 0);
+    size_t n = s->n, d = s->d, nint = s->closed ? n : n - 1;
+    double close = s->closed ? s->period - (s->u[n - 1] - s->u[0]) : 0;
+    if (s->closed && !(isfinite(close) && close > 0))
+        return fail_at(r, L1S_ERR_PERIOD, n - 1, 0);
+    /* GLPK counts rows, columns and nonzeros in int: at most 10 nonzeros and
+     * 2 residual columns per row, 4 unknown columns per knot. */
+    if (nint > (size_t)INT_MAX / 16 / (size_t)*m || n > (size_t)INT_MAX / 8)
+        return fail_at(r, L1S_ERR_OVERFLOW, 0, 0);
+    /* A slope that overflows (finite points, tiny interval) would reach
+     * GLPK as an infinite bound. */
+    for (size_t i = 0; i < nint; i++) {
+        size_t b = i + 1 < n ? i + 1 : 0;
+        double h = i + 1 < n ? s->u[i + 1] - s->u[i] : close;
+        for (size_t c = 0; c < d; c++)
+            if (!isfinite((p[b * d + c] - p[i * d + c]) / h))
+                return fail_at(r, L1S_ERR_NOT_FINITE, b, c);
     }
     return L1S_OK;
 }
@@ -135,10 +150,12 @@ static l1s_status validate(const l1s_seq *s, const l1s_options *o, const double 
 #ifndef L1S_HAVE_GLPK
 
 l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const double *p,
-                              double *deriv, l1s_report *report, int use_ipm, int simplex_it_lim)
+                              double *deriv, l1s_report *report, int ipm, double gap_tol,
+                              int simplex_it_lim)
 {
     int m;
-    (void)use_ipm;
+    (void)ipm;
+    (void)gap_tol;
     (void)simplex_it_lim;
     l1s_status st = validate(s, o, p, deriv, report, &m);
     return st != L1S_OK ? st : L1S_ERR_UNSUPPORTED;
@@ -151,26 +168,27 @@ enum problem { PROB_C1, PROB_C2, PROB_M_ONLY };
 
 /* Everything of one call, reachable from GLPK's hooks. */
 typedef struct gctx {
-    jmp_buf jump;       /* GLPK internal error: back to guarded() */
-    long ipm_iter;      /* last iteration number the interior point printed */
+    jmp_buf jump;  /* GLPK internal error: back to guarded() */
+    long ipm_iter; /* last iteration number the interior point printed */
     const l1s_seq *s;
-    size_t nint;        /* intervals: n - 1, closed n */
-    int m;              /* midpoint points per interval */
-    double *h;          /* nint interval lengths */
-    double *slope;      /* nint slopes of the current coordinate, scaled */
-    double *mscale;     /* n: M_j = mscale[j] * (LP value) */
-    double *tfix;       /* n: T of the current coordinate (scaled), two-step */
-    double *x;          /* LP solution: unknowns of the current coordinate */
-    int *ucol;          /* 2n: first column of each unknown */
+    size_t nint;         /* intervals: n - 1, closed n */
+    int m;               /* midpoint points per interval */
+    double *h;           /* nint interval lengths */
+    double *slope;       /* nint slopes of the current coordinate, scaled */
+    double *mscale;      /* n: M_j = mscale[j] * (LP value) */
+    double *tfix;        /* n: T of the current coordinate (scaled), two-step */
+    double *x;           /* LP solution: unknowns of the current coordinate */
+    int *ucol;           /* 2n: first column of each unknown */
     signed char *usplit; /* 2n: split into x+ - x- (else one free column) */
-    double *uweight;    /* 2n: weight of |unknown| in the functional */
-    double *gbuf;       /* 2n: scratch of certified_gap */
-    int *ia, *ja;       /* glp_load_matrix triplets, 1-based */
+    double *uweight;     /* 2n: weight of |unknown| in the functional */
+    double *gbuf;        /* 2n: scratch of certified_gap */
+    int *ia, *ja;        /* glp_load_matrix triplets, 1-based */
     double *ar;
     glp_prob *lp;
-    int use_ipm, it_lim;
-    int status;         /* report->solver_status */
-    long iterations;    /* report->solver_iterations */
+    int ipm, it_lim; /* controls: see l1s_global_fit_ctl */
+    double gap_tol;
+    int status;      /* report->solver_status */
+    long iterations; /* report->solver_iterations */
 } gctx;
 
 static void interval_knots(const gctx *g, size_t i, size_t *a, size_t *b)
@@ -211,8 +229,8 @@ static void unknown_of(enum problem pr, size_t v, int *is_t, size_t *knot)
 /* The row of interval i at point t: coefficients of the unknowns of the
  * knots a, b (in the problem's own units) and the right-hand side. Up to four
  * (unknown, coefficient) pairs go to var/coef; returns how many. */
-static int row_terms(const gctx *g, enum problem pr, size_t i, double t, size_t *var,
-                     double *coef, double *rhs)
+static int row_terms(const gctx *g, enum problem pr, size_t i, double t, size_t *var, double *coef,
+                     double *rhs)
 {
     size_t a, b;
     interval_knots(g, i, &a, &b);
@@ -380,7 +398,7 @@ static l1s_status solve_problem(gctx *g, enum problem pr, double eps_t, double e
     glp_load_matrix(lp, nz, g->ia, g->ja, g->ar);
 
     int ok = 0, ret = 0, stat = GLP_UNDEF;
-    if (g->use_ipm) {
+    if (g->ipm) {
         glp_iptcp ip;
         glp_init_iptcp(&ip);
         ip.msg_lev = GLP_MSG_ON; /* iteration lines, swallowed by term_hook */
@@ -391,19 +409,20 @@ static l1s_status solve_problem(gctx *g, enum problem pr, double eps_t, double e
         glp_term_out(GLP_OFF);
         g->iterations += g->ipm_iter;
         stat = glp_ipt_status(lp);
-        if (ret == 0 && stat == GLP_OPT) {
+        int optimal = ret == 0 && stat == GLP_OPT;
+        if (optimal && g->ipm == 1) {
             read_solution(g, nunk, 1);
             ok = 1;
-        } else if (ret == GLP_EINSTAB || ret == GLP_ENOCVG || ret == GLP_EITLIM) {
+        } else if (optimal || ret == GLP_EINSTAB || ret == GLP_ENOCVG || ret == GLP_EITLIM) {
             /* GLPK's interior point often stops just short of its own test
              * (relative gap 1e-8) on large problems, its Cholesky factor
-             * losing accuracy; its best point is kept when the certified
-             * gap shows it optimal to L1S_GLOBAL_GAP. */
+             * losing accuracy: its best point is kept when the certified
+             * gap shows it optimal to gap_tol. */
             read_solution(g, nunk, 1);
-            ok = certified_gap(g, pr, nunk) <= L1S_GLOBAL_GAP;
-            if (ok)
-                stat = GLP_OPT;
+            ok = certified_gap(g, pr, nunk) <= g->gap_tol;
         }
+        if (ok)
+            stat = GLP_OPT;
     }
     if (!ok) {
         glp_smcp sp;
@@ -444,7 +463,7 @@ static l1s_status solve_all(gctx *g, const l1s_options *o, const double *p, doub
             size_t a, b;
             interval_knots(g, i, &a, &b);
             double S = (p[b * d + c] - p[a * d + c]) / g->h[i];
-            g->slope[i] = S; /* finite: check_slopes */
+            g->slope[i] = S; /* finite: validate */
             scale = fmax(scale, fabs(S));
         }
         if (scale == 0) {
@@ -480,21 +499,6 @@ static l1s_status solve_all(gctx *g, const l1s_options *o, const double *p, doub
                 deriv[block + j * d + c] = scale * g->mscale[j] * g->x[j];
         }
     }
-    return L1S_OK;
-}
-
-/* A slope that overflows (finite points, tiny interval) would reach GLPK as
- * an infinite bound: refuse it before any GLPK call. */
-static l1s_status check_slopes(const gctx *g, const double *p, l1s_report *r)
-{
-    size_t d = g->s->d;
-    for (size_t c = 0; c < d; c++)
-        for (size_t i = 0; i < g->nint; i++) {
-            size_t a, b;
-            interval_knots(g, i, &a, &b);
-            if (!isfinite((p[b * d + c] - p[a * d + c]) / g->h[i]))
-                return fail_at(r, L1S_ERR_NOT_FINITE, b, c);
-        }
     return L1S_OK;
 }
 
@@ -574,32 +578,26 @@ static l1s_status gctx_init(gctx *g, const l1s_seq *s, int m)
 }
 
 l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const double *p,
-                              double *deriv, l1s_report *report, int use_ipm, int simplex_it_lim)
+                              double *deriv, l1s_report *report, int ipm, double gap_tol,
+                              int simplex_it_lim)
 {
     int m;
     l1s_status st = validate(s, o, p, deriv, report, &m);
     if (st != L1S_OK)
         return st;
     size_t n = s->n, nint = s->closed ? n : n - 1;
-    /* GLPK counts rows, columns and nonzeros in int: at most 10 nonzeros and
-     * 2 residual columns per row, 4 unknown columns per knot. */
-    if (nint > (size_t)INT_MAX / 16 / (size_t)m || n > (size_t)INT_MAX / 8)
-        return fail_at(report, L1S_ERR_OVERFLOW, 0, 0);
 
     gctx gc, *g = &gc;
     memset(g, 0, sizeof *g);
     g->s = s;
     g->nint = nint;
     g->m = m;
-    g->use_ipm = use_ipm;
+    g->ipm = ipm;
+    g->gap_tol = gap_tol;
     g->it_lim = simplex_it_lim;
     if ((st = gctx_init(g, s, m)) != L1S_OK) {
         gctx_free(g);
         return fail_at(report, st, 0, 0);
-    }
-    if ((st = check_slopes(g, p, report)) != L1S_OK) {
-        gctx_free(g);
-        return st;
     }
     /* glp_init_env: 0 = created now (freed at the end), 1 = existed; else
      * GLPK cannot start (its own first call would abort). */
@@ -638,5 +636,5 @@ l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const doub
 l1s_status l1s_global_fit(const l1s_seq *s, const l1s_options *o, const double *p, double *deriv,
                           l1s_report *report)
 {
-    return l1s_global_fit_ctl(s, o, p, deriv, report, 1, 0);
+    return l1s_global_fit_ctl(s, o, p, deriv, report, 1, L1S_GLOBAL_GAP, 0);
 }

@@ -16,4 +16,14 @@
 l1s_status l1s_global_fit(const l1s_seq *s, const l1s_options *o, const double *p,
                           double *deriv, l1s_report *report);
 
+/* Internal entry with the solver controls the tests use. ipm: 0 = simplex
+ * only; 1 = interior point, its best point kept when GLPK stops short and
+ * the certified gap is at most gap_tol; 2 = as 1, but every interior point,
+ * optimal by GLPK's test or not, must pass the certificate. simplex_it_lim >
+ * 0 limits the fallback simplex's iterations. l1s_global_fit is
+ * (..., 1, L1S_GLOBAL_GAP, 0). */
+l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const double *p,
+                              double *deriv, l1s_report *report, int ipm, double gap_tol,
+                              int simplex_it_lim);
+
 #endif

@@ -136,7 +136,11 @@ typedef struct l1s_report {
     size_t column;  /* offending coordinate / column where it applies */
     size_t points;  /* rows written (n minus dropped points) */
     size_t dropped; /* consecutive duplicates dropped (drop_duplicates) */
-    int solver_status;      /* global methods: the LP solver's status code */
+    int solver_status;      /* global methods: 5 (GLPK's GLP_OPT) on success;
+                               on L1S_ERR_SOLVER GLPK's solution status, or
+                               minus its return code (-8: iteration limit),
+                               or -1000 for an error GLPK raised (e.g. out
+                               of memory); 0 when no LP was solved */
     long solver_iterations; /* global methods: iterations the solver took */
 } l1s_report;
 
@@ -148,7 +152,13 @@ typedef struct l1s_report {
  * x[n-1] - x[0]), and windows wrap around. options may be NULL (defaults);
  * report may be NULL.
  * Errors: L1S_ERR_NULL, _TOO_FEW (n < 2; closed: n < 3), _DIM (m == 0),
- * _ORDER, _NOT_FINITE, _NOT_INCREASING, _PERIOD, _OVERFLOW, _NOMEM, _THREAD.
+ * _ORDER, _NOT_FINITE, _NOT_INCREASING, _PERIOD, _OVERFLOW, _NOMEM, _THREAD;
+ * global methods also _ARG (eps, eps2 negative or not finite, lp_points < 0),
+ * _NOT_FINITE (a slope overflows), _OVERFLOW (too large for GLPK's int
+ * indices), _SOLVER and _UNSUPPORTED. A global fit runs GLPK on the calling
+ * thread: it replaces that thread's GLPK terminal and error hooks for the
+ * call, and after an error GLPK raised it frees the thread's GLPK
+ * environment (as GLPK requires).
  */
 L1S_API l1s_status l1s_fit_functional(size_t n, size_t m, const double *x,
                                       const double *y,
