@@ -20,6 +20,16 @@ l1s_status l1s_engine_batch(const l1s_seq *s, int order, const double *p, double
 l1s_status l1s_engine_pipeline(const l1s_seq *s, int order, const double *p, double *deriv,
                                int threads, size_t chunk, int pin);
 
+/* The pipeline's scheduler (pipeline.c): runs fn on every (stage, chunk)
+ * task, stage j >= 2 of a chunk only once stage j-1 has finished every row
+ * that chunk's windows read (two rows each side, the end windows for the
+ * first and last two rows, wrapped if closed). Rows [lo, hi) of stage
+ * (1-based) on worker (0-based). A failing task stops the pool: every
+ * worker is joined and its status returned. */
+typedef l1s_status (*l1s_task_fn)(void *ctx, int stage, size_t lo, size_t hi, int worker);
+l1s_status l1s_pipeline_run(const l1s_seq *s, int stages, size_t chunk, int threads, int pin,
+                            l1s_task_fn fn, void *ctx);
+
 /* Defaults, set from the tuning sweeps of the benchmarks (README). */
 #define L1S_DEFAULT_CHUNK 4096
 

@@ -185,8 +185,15 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
             u_buf = p->owned_u;
         }
         u_buf[0] = 0;
-        for (size_t i = 1; i < m; i++)
+        for (size_t i = 1; i < m; i++) {
             u_buf[i] = u_buf[i - 1] + l1s_chord(pts + (i - 1) * d, pts + i * d, d);
+            /* A chord can overflow, or vanish next to a huge u: the same
+             * checks as the stream, so both paths agree. */
+            if (!isfinite(u_buf[i]))
+                return fail(r, L1S_ERR_NOT_FINITE, i, 0);
+            if (!(u_buf[i] > u_buf[i - 1]))
+                return fail(r, L1S_ERR_NOT_INCREASING, i, 0);
+        }
         u = u_buf;
     } else if (u_buf) {
         memcpy(u_buf, u, n * sizeof(double));

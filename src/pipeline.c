@@ -19,11 +19,6 @@
 #include "engine.h"
 #include "topology.h"
 
-/* The pool's task: rows [lo, hi) of stage (1-based) on worker (0-based).
- * Declared here and in the pipeline tests (which run failing tasks). */
-typedef l1s_status (*l1s_task_fn)(void *ctx, int stage, size_t lo, size_t hi, int worker);
-l1s_status l1s_pipeline_run(const l1s_seq *s, int stages, size_t chunk, int threads, int pin,
-                            l1s_task_fn fn, void *ctx);
 
 /* A chunk's reads span at most chunk + 4 consecutive rows (cyclic), so at
  * most ceil((chunk + 4) / chunk) + 1 <= 6 chunks. */
@@ -301,6 +296,8 @@ l1s_status l1s_engine_pipeline(const l1s_seq *s, int order, const double *p, dou
         return L1S_ERR_NULL;
     if (order < 1 || order > L1S_MAX_ORDER)
         return L1S_ERR_ORDER;
+    if (s->n < 2)
+        return L1S_ERR_TOO_FEW;
     if (threads < 1)
         threads = 1;
     size_t wsize = L1S_KERNEL_WORK(s->d);

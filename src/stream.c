@@ -29,14 +29,14 @@ struct l1s_stream {
     int drop_duplicates;
     l1s_point_fn callback;
     void *user;
-    size_t mask;       /* R - 1 */
-    double *u;         /* R parameters */
-    size_t *source;    /* R input indices (differ from knot indices when dropping) */
-    double *rings;     /* (K + 1) rings of R x d: D^j row i at ring(j) + (i & mask) * d */
-    double *row;       /* (K + 1) x d: the point handed to the callback */
-    double *scratch;   /* d: unused outputs of end windows */
-    double *work;      /* L1S_KERNEL_WORK(d) */
-    size_t pushed;     /* input points seen */
+    size_t mask;     /* R - 1 */
+    double *u;       /* R parameters */
+    size_t *source;  /* R input indices (differ from knot indices when dropping) */
+    double *rings;   /* (K + 1) rings of R x d: D^j row i at ring(j) + (i & mask) * d */
+    double *row;     /* (K + 1) x d: the point handed to the callback */
+    double *scratch; /* d: unused outputs of end windows */
+    double *work;    /* L1S_KERNEL_WORK(d) */
+    size_t pushed;   /* input points seen */
     size_t done[L1S_MAX_ORDER + 1]; /* rows of D^j final; done[0]: knots */
     size_t delivered;
     int finished;

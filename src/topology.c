@@ -23,10 +23,10 @@
 #define MAX_ENV_THREADS 1024
 
 static pthread_once_t topo_once = PTHREAD_ONCE_INIT;
-static hwloc_topology_t topo;  /* NULL when hwloc could not load */
-static hwloc_bitmap_t allowed; /* allowed PUs */
+static hwloc_topology_t topo;     /* NULL when hwloc could not load */
+static hwloc_bitmap_t allowed;    /* allowed PUs */
 static hwloc_bitmap_t *core_sets; /* allowed PUs of each allowed core */
-static int n_cores = 1;         /* allowed cores (or PUs without core objects) */
+static int n_cores = 1;           /* allowed cores (or PUs without core objects) */
 
 static void topo_load(void)
 {
@@ -50,8 +50,8 @@ static void topo_load(void)
         hwloc_bitmap_copy(set, hwloc_topology_get_topology_cpuset(t));
 
     /* Physical cores; a topology without core objects counts PUs. */
-    hwloc_obj_type_t unit = hwloc_get_nbobjs_by_type(t, HWLOC_OBJ_CORE) > 0 ? HWLOC_OBJ_CORE
-                                                                           : HWLOC_OBJ_PU;
+    hwloc_obj_type_t unit =
+        hwloc_get_nbobjs_by_type(t, HWLOC_OBJ_CORE) > 0 ? HWLOC_OBJ_CORE : HWLOC_OBJ_PU;
     int total = hwloc_get_nbobjs_by_type(t, unit);
     hwloc_bitmap_t *sets = total > 0 ? calloc((size_t)total, sizeof *sets) : NULL;
     int count = 0;
@@ -71,7 +71,10 @@ static void topo_load(void)
     n_cores = count > 0 ? count : 1;
 }
 
-static void topo_init(void) { pthread_once(&topo_once, topo_load); }
+static void topo_init(void)
+{
+    pthread_once(&topo_once, topo_load);
+}
 
 int l1s_topology_cores(void)
 {
@@ -125,7 +128,8 @@ typedef struct text {
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-static void put(text *t, const char *fmt, ...)
+static void
+put(text *t, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -161,10 +165,9 @@ static int count_allowed(hwloc_obj_type_t type)
 /* One entry per cache level and kind: "L2 1 MiB x 2". */
 static void put_caches(text *t)
 {
-    static const hwloc_obj_type_t types[] = {HWLOC_OBJ_L1CACHE,  HWLOC_OBJ_L1ICACHE,
-                                             HWLOC_OBJ_L2CACHE,  HWLOC_OBJ_L2ICACHE,
-                                             HWLOC_OBJ_L3CACHE,  HWLOC_OBJ_L3ICACHE,
-                                             HWLOC_OBJ_L4CACHE,  HWLOC_OBJ_L5CACHE};
+    static const hwloc_obj_type_t types[] = {
+        HWLOC_OBJ_L1CACHE, HWLOC_OBJ_L1ICACHE, HWLOC_OBJ_L2CACHE, HWLOC_OBJ_L2ICACHE,
+        HWLOC_OBJ_L3CACHE, HWLOC_OBJ_L3ICACHE, HWLOC_OBJ_L4CACHE, HWLOC_OBJ_L5CACHE};
     int any = 0;
     put(t, "caches:");
     for (size_t k = 0; k < sizeof types / sizeof types[0]; k++) {
@@ -202,8 +205,8 @@ size_t l1s_topology_summary(char *buf, size_t size)
         char *list = NULL;
         if (hwloc_bitmap_list_asprintf(&list, allowed) < 0)
             list = NULL;
-        put(&t, "allowed: %d core(s), %d PU(s), cpuset %s\n", n_cores,
-            count_allowed(HWLOC_OBJ_PU), list != NULL ? list : "?");
+        put(&t, "allowed: %d core(s), %d PU(s), cpuset %s\n", n_cores, count_allowed(HWLOC_OBJ_PU),
+            list != NULL ? list : "?");
         free(list);
         put_caches(&t);
     }

@@ -25,7 +25,10 @@ double eng_uniform(eng_rng *r, double lo, double hi)
     return lo + (hi - lo) * ((double)(eng_rng_next(r) >> 11) * 0x1.0p-53);
 }
 
-size_t eng_below(eng_rng *r, size_t n) { return (size_t)(eng_rng_next(r) % n); }
+size_t eng_below(eng_rng *r, size_t n)
+{
+    return (size_t)(eng_rng_next(r) % n);
+}
 
 static int same(const double *a, const double *b, size_t d)
 {

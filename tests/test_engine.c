@@ -24,9 +24,11 @@
  * outlined *_omp_fn) look racy. The engine restates libgomp's barriers
  * with atomics under TSan, so every other access is still checked. */
 const char *__tsan_default_suppressions(void);
-const char *__tsan_default_suppressions(void) { return "race_top:_omp_fn\n"; }
+const char *__tsan_default_suppressions(void)
+{
+    return "race_top:_omp_fn\n";
+}
 #endif
-
 
 static const size_t chunks[] = {1, 2, 3, 7, 64, 4096};
 static const int thread_counts[] = {1, 2, 3, 8};
@@ -104,9 +106,9 @@ static int check_all(problem *p, size_t nchunk, const size_t *chunk_list, size_t
                              L1S_OK);
             bad += !same_bits(p, "batch", chunk, threads);
             poison(p);
-            assert_int_equal(l1s_engine_pipeline(&p->s, p->order, p->pts, p->out, threads,
-                                                 chunk, (int)(a % 2)),
-                             L1S_OK);
+            assert_int_equal(
+                l1s_engine_pipeline(&p->s, p->order, p->pts, p->out, threads, chunk, (int)(a % 2)),
+                L1S_OK);
             bad += !same_bits(p, "pipeline", chunk, threads);
         }
     return bad;
@@ -191,8 +193,7 @@ static void test_fit_api(void **state)
 {
     (void)state;
     eng_rng r = {123};
-    static const l1s_engine engines[] = {L1S_ENGINE_AUTO, L1S_ENGINE_BATCH,
-                                         L1S_ENGINE_PIPELINE};
+    static const l1s_engine engines[] = {L1S_ENGINE_AUTO, L1S_ENGINE_BATCH, L1S_ENGINE_PIPELINE};
     for (int closed = 0; closed <= 1; closed++) {
         size_t n = 9000, d = 3;
         int order = 3;
@@ -254,8 +255,10 @@ static void test_arguments(void **state)
     assert_int_equal(l1s_engine_batch(&s, 1, NULL, out, 2, 1), L1S_ERR_NULL);
     assert_int_equal(l1s_engine_pipeline(&s, 1, pts, NULL, 2, 1, 0), L1S_ERR_NULL);
     assert_int_equal(l1s_engine_batch(&s, 0, pts, out, 2, 1), L1S_ERR_ORDER);
-    assert_int_equal(l1s_engine_pipeline(&s, L1S_MAX_ORDER + 1, pts, out, 2, 1, 0),
-                     L1S_ERR_ORDER);
+    l1s_seq one = {1, 1, u, 0, 0, L1S_FRAME_AXES};
+    assert_int_equal(l1s_engine_batch(&one, 1, pts, out, 2, 1), L1S_ERR_TOO_FEW);
+    assert_int_equal(l1s_engine_pipeline(&one, 1, pts, out, 2, 1, 0), L1S_ERR_TOO_FEW);
+    assert_int_equal(l1s_engine_pipeline(&s, L1S_MAX_ORDER + 1, pts, out, 2, 1, 0), L1S_ERR_ORDER);
     /* threads < 1 and chunk 0 fall back to 1. */
     double ref[3];
     assert_int_equal(l1s_engine_serial(&s, 1, pts, ref), L1S_OK);
@@ -270,9 +273,9 @@ int main(void)
 {
     eng_watchdog(300);
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_matrix_open),   cmocka_unit_test(test_matrix_closed),
+        cmocka_unit_test(test_matrix_open),     cmocka_unit_test(test_matrix_closed),
         cmocka_unit_test(test_short_sequences), cmocka_unit_test(test_large),
-        cmocka_unit_test(test_fit_api),       cmocka_unit_test(test_pipeline_joins),
+        cmocka_unit_test(test_fit_api),         cmocka_unit_test(test_pipeline_joins),
         cmocka_unit_test(test_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

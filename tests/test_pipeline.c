@@ -20,10 +20,6 @@
 #include "engine.h"
 #include "engine_support.h"
 
-/* Internal to src/pipeline.c (declared there the same way). */
-typedef l1s_status (*l1s_task_fn)(void *ctx, int stage, size_t lo, size_t hi, int worker);
-l1s_status l1s_pipeline_run(const l1s_seq *s, int stages, size_t chunk, int threads, int pin,
-                            l1s_task_fn fn, void *ctx);
 
 typedef struct tracker {
     pthread_mutex_t mu;

@@ -30,7 +30,7 @@ typedef struct sink {
     int out_of_order;
     size_t stop_at; /* return non-zero for this index (SIZE_MAX: never) */
     l1s_stream *stream;
-    int reenter;            /* call push / finish from the callback */
+    int reenter; /* call push / finish from the callback */
     l1s_status reenter_st[2];
 } sink;
 
@@ -341,6 +341,29 @@ static void test_callback_stop(void **state)
         }
 }
 
+/* Distinct points whose chord does not move u (absorbed by a large u) or
+ * overflows: the parameters would not be strictly increasing or finite, so
+ * the stream stops there instead of dividing by du = 0. */
+static void test_degenerate_parameters(void **state)
+{
+    (void)state;
+    double absorbed[] = {0, 0, 1e17, 0, 1e17, 1, 1e17, 3};
+    double huge[] = {0, 0, 1, 1, -1e308, 1e308, 0, 0};
+    sink s;
+    sink_init(&s, 2, 1, 4);
+    l1s_stream *st = NULL;
+    assert_int_equal(l1s_stream_create(&st, 2, NULL, collect, &s), L1S_OK);
+    assert_int_equal(l1s_stream_push(st, 4, absorbed), L1S_ERR_NOT_INCREASING);
+    assert_int_equal(l1s_stream_error_index(st), 2);
+    l1s_stream_free(st);
+    assert_int_equal(l1s_stream_create(&st, 2, NULL, collect, &s), L1S_OK);
+    assert_int_equal(l1s_stream_push(st, 4, huge), L1S_ERR_NOT_FINITE);
+    assert_int_equal(l1s_stream_error_index(st), 2);
+    assert_int_equal(s.count, 0);
+    l1s_stream_free(st);
+    sink_free(&s);
+}
+
 static int never(void *user, size_t index, double u, const double *derivs)
 {
     (void)user;
@@ -373,8 +396,7 @@ static void test_states_and_arguments(void **state)
     l1s_options_init(&o);
     o.threads = -1;
     assert_int_equal(l1s_stream_create(&st, 2, &o, never, NULL), L1S_ERR_ARG);
-    assert_int_equal(l1s_stream_create(&st, (size_t)-1 / 4, NULL, never, NULL),
-                     L1S_ERR_OVERFLOW);
+    assert_int_equal(l1s_stream_create(&st, (size_t)-1 / 4, NULL, never, NULL), L1S_ERR_OVERFLOW);
     l1s_stream_free(NULL);
     assert_int_equal(l1s_stream_error_index(NULL), 0);
     assert_int_equal(l1s_stream_push(NULL, 1, NULL), L1S_ERR_NULL);
@@ -496,11 +518,17 @@ int main(void)
 {
     eng_watchdog(300);
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_matches_fit),     cmocka_unit_test(test_latency),
-        cmocka_unit_test(test_nan),             cmocka_unit_test(test_infinity),
-        cmocka_unit_test(test_duplicate),       cmocka_unit_test(test_drop_duplicates),
-        cmocka_unit_test(test_callback_stop),   cmocka_unit_test(test_states_and_arguments),
-        cmocka_unit_test(test_no_threads),      cmocka_unit_test(test_memory_bounded),
+        cmocka_unit_test(test_matches_fit),
+        cmocka_unit_test(test_latency),
+        cmocka_unit_test(test_nan),
+        cmocka_unit_test(test_infinity),
+        cmocka_unit_test(test_duplicate),
+        cmocka_unit_test(test_drop_duplicates),
+        cmocka_unit_test(test_callback_stop),
+        cmocka_unit_test(test_degenerate_parameters),
+        cmocka_unit_test(test_states_and_arguments),
+        cmocka_unit_test(test_no_threads),
+        cmocka_unit_test(test_memory_bounded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -35,8 +35,7 @@ static long core_key(int cpu)
             core = -1;
         fclose(f);
     }
-    snprintf(path, sizeof path, "/sys/devices/system/cpu/cpu%d/topology/physical_package_id",
-             cpu);
+    snprintf(path, sizeof path, "/sys/devices/system/cpu/cpu%d/topology/physical_package_id", cpu);
     f = fopen(path, "r");
     if (f) {
         if (fscanf(f, "%ld", &pkg) != 1)
@@ -131,8 +130,8 @@ static void test_default_threads_env(void **state)
         const char *value;
         int threads; /* 0: the core count */
     } cases[] = {
-        {"3", 3},   {"5,2", 5}, {" 4 ", 4}, {"1", 1}, {"0", 0}, {"-2", 0},
-        {"abc", 0}, {"", 0},    {"2x", 0},  {"100000", 1024},
+        {"3", 3},  {"5,2", 5}, {" 4 ", 4}, {"1", 1},  {"0", 0},
+        {"-2", 0}, {"abc", 0}, {"", 0},    {"2x", 0}, {"100000", 1024},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         assert_int_equal(setenv("OMP_NUM_THREADS", cases[k].value, 1), 0);
@@ -227,8 +226,10 @@ int main(void)
 {
     eng_watchdog(120);
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_affinity_respected), cmocka_unit_test(test_cores_match_linux),
-        cmocka_unit_test(test_default_threads_env), cmocka_unit_test(test_pin),
+        cmocka_unit_test(test_affinity_respected),
+        cmocka_unit_test(test_cores_match_linux),
+        cmocka_unit_test(test_default_threads_env),
+        cmocka_unit_test(test_pin),
         cmocka_unit_test(test_summary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -284,18 +284,23 @@ typedef int (*l1s_point_fn)(void *user, size_t index, double u,
 typedef struct l1s_stream l1s_stream;
 
 /* Creates a stream of open parametric points in R^d (chordal parameters,
- * options->closed must be 0). A point is final once 2K further points have
- * arrived; memory is bounded whatever the length of the stream. */
+ * options->closed must be 0; order, frame and drop_duplicates apply). A
+ * point from index 2 on is final once 2K further points have arrived
+ * (points 0 and 1 come from the first window, with point 2); memory is
+ * O(K^2 d) whatever the length of the stream. The stream runs on the pushing
+ * thread and starts no threads (engine, threads, chunk and pin are ignored).
+ * Errors: L1S_ERR_NULL, _DIM, _ORDER, _ARG (closed), _NOMEM. */
 L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d,
                                      const l1s_options *options,
                                      l1s_point_fn callback, void *user);
 
 /* Pushes count points (count x d; copied, the array may be reused at once).
  * Finished points are delivered through the callback before the call
- * returns or in later calls. Errors: L1S_ERR_NOT_FINITE, L1S_ERR_DUPLICATE
- * (l1s_stream_error_index names the point), L1S_ERR_CALLBACK, L1S_ERR_NOMEM,
- * L1S_ERR_STATE after finish. After a failure every later call returns the
- * same status. */
+ * returns or in later calls. Errors: L1S_ERR_NOT_FINITE, L1S_ERR_DUPLICATE,
+ * L1S_ERR_NOT_INCREASING (a chord lost next to a huge parameter;
+ * l1s_stream_error_index names the point), L1S_ERR_CALLBACK, L1S_ERR_STATE
+ * after finish or from inside the callback. After a failure every later
+ * call returns the same status. */
 L1S_API l1s_status l1s_stream_push(l1s_stream *stream, size_t count,
                                    const double *points);
 
@@ -306,7 +311,7 @@ L1S_API l1s_status l1s_stream_finish(l1s_stream *stream);
  * whole stream), else the number of points pushed. */
 L1S_API size_t l1s_stream_error_index(const l1s_stream *stream);
 
-/* Frees a stream, joining its threads. NULL-safe. */
+/* Frees a stream. NULL-safe. */
 L1S_API void l1s_stream_free(l1s_stream *stream);
 
 /* ---------------------------------------------------------------------- */
