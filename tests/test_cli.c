@@ -405,9 +405,8 @@ static void test_bad_usage(void **state)
     result_free(&r);
     run_io(&r, NULL, NULL, (const char *const[]){NULL});
     assert_int_equal(r.status, 2);
-    assert_string_equal(r.err,
-                        "l1spline: missing command: fit, sample, demo or info (see 'l1spline "
-                        "--help')\n");
+    assert_string_equal(r.err, "l1spline: missing command: fit, sample, plot, demo or info (see "
+                               "'l1spline --help')\n");
     result_free(&r);
     RUN(&r, "fit", in, "other.csv");
     assert_int_equal(r.status, 2);
@@ -863,13 +862,13 @@ static void test_help_version_info_demo(void **state)
     assert_true(strncmp(r.out, "l1spline ", 9) == 0);
     assert_non_null(strstr(r.out, want));
     result_free(&r);
-    static const char *const cmds[] = {"fit", "sample", "demo", "info"};
+    static const char *const cmds[] = {"fit", "sample", "plot", "demo", "info"};
     RUN(&r, "--help");
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "Usage: l1spline", 15) == 0);
     assert_non_null(strstr(r.out, "Example"));
     result_free(&r);
-    for (size_t k = 0; k < 4; k++) {
+    for (size_t k = 0; k < 5; k++) {
         RUN(&r, cmds[k], "--help");
         assert_int_equal(r.status, 0);
         assert_non_null(strstr(r.out, "Usage: l1spline"));
@@ -879,13 +878,10 @@ static void test_help_version_info_demo(void **state)
     }
     RUN(&r, "info");
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "engines: serial batch pipeline\n"));
+    assert_non_null(strstr(r.out, "engines: serial"));
+    assert_non_null(strstr(r.out, "default threads: "));
     result_free(&r);
-    RUN(&r, "demo", "--points", "30000");
-    assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "30000 points"));
-    assert_string_equal(r.err, "");
-    result_free(&r);
+    /* The demo itself: test_cli_demo.c. */
 }
 
 int main(void)

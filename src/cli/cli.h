@@ -1,14 +1,16 @@
 /*
  * The command-line program's internal interface: diagnostics, argument
- * parsing, CSV input, atomic buffered output and the subcommands.
+ * parsing, input readers (CSV, .npy, raw), atomic output and table writers,
+ * the progress display, and the subcommands.
  * Conventions: functions that can fail print their own one-line diagnostic
  * and return an exit status (CLI_OK, CLI_INPUT for bad input or usage,
- * CLI_INTERNAL for allocation and I/O failures).
+ * CLI_INTERNAL for allocation, I/O and library failures).
  */
 #ifndef L1S_CLI_H
 #define L1S_CLI_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "l1spline/l1spline.h"
 
@@ -22,9 +24,14 @@ enum { CLI_OK = 0, CLI_INTERNAL = 1, CLI_INPUT = 2 };
 
 /* "l1spline: message". */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-/* "l1spline: FILE:LINE:COL: message". */
+/* "l1spline: FILE:LINE:COL: message" (text input; LINE and COL from 1). */
 void cli_error_at(const char *file, size_t line, size_t col, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
+/* "l1spline: FILE: record R, column C: message" (binary input; R and C from
+ * 0, as NumPy indices); col CLI_NO_COL leaves the column out. */
+void cli_error_rec(const char *file, size_t record, size_t col, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+#define CLI_NO_COL ((size_t)-1)
 /* The shortest of %.15g, %.16g, %.17g that reads back as v (for messages). */
 const char *cli_num(double v, char buf[32]);
 /* Copies a field's text for a message: at most ~40 printable characters. */
@@ -38,23 +45,50 @@ size_t cli_fmt17(double v, char *buf);
 /* Monotonic clock in seconds. */
 double cli_now(void);
 
+/* ---- formats ---- */
+
+typedef enum cli_format {
+    CLI_FMT_AUTO = 0, /* from the file name's extension, else CSV */
+    CLI_FMT_CSV,
+    CLI_FMT_NPY, /* NumPy .npy: float64 or float32, C order, 1-D or 2-D */
+    CLI_FMT_RAW, /* little-endian float64 records of --dim values */
+    CLI_FMT_SVG
+} cli_format;
+
+const char *cli_format_name(cli_format f);
+/* By extension: .csv .txt .tsv -> CSV, .npy -> NPY, .raw .f64 .bin -> RAW,
+ * .svg -> SVG; anything else (or no path, or "-") AUTO. */
+cli_format cli_format_of_path(const char *path);
+/* NULL or "-". */
+int cli_is_stdio(const char *path);
+
 /* ---- opts.c ---- */
 
 enum cli_mode { CLI_SAMPLE_NONE = 0, CLI_SAMPLE_COUNT, CLI_SAMPLE_STEP, CLI_SAMPLE_AT };
 
+enum { CLI_COMPARE_CUBIC = 1, CLI_COMPARE_GLOBAL = 2 };
+
 typedef struct cli_opts {
-    const char *command; /* "fit", "sample", "demo": names the command in messages */
+    const char *command; /* "fit", "sample", ...: names the command in messages */
     int functional;
     int order;
+    int order_set;
     int closed;
     l1s_frame frame;
     int frame_set;
     int drop_duplicates;
     l1s_engine engine;
+    int engine_set;
     int threads; /* 0: the library's default */
+    int pin;
+    l1s_method method;
     int quiet;
+    int progress;       /* --progress: show it even when stderr is not a terminal */
+    int stream;         /* fit: 1 --stream, -1 --no-stream, 0 decide */
     const char *output; /* NULL: standard output */
     const char *input;  /* NULL or "-": standard input */
+    cli_format in_fmt, out_fmt;
+    size_t dim; /* --dim: values per raw record (0: not given) */
     /* sample */
     enum cli_mode mode;
     int modes; /* how many of --count, --step, --at were given */
@@ -63,49 +97,146 @@ typedef struct cli_opts {
     const char *at;
     l1s_sample_by by;
     int derivs;
-    int curvature;
+    int curvature; /* sample: a column; plot: the comb */
+    /* plot */
+    int compare;  /* CLI_COMPARE_* bits */
+    int plane[2]; /* coordinate indices drawn (parametric, d >= 3) */
+    int plane_set;
+    int zoom_set;
+    double zoom[4]; /* x0, x1, y0, y1 */
+    const char *title;
     /* demo */
     size_t points;
+    const char *outdir;
 } cli_opts;
 
 /* Option sets accepted by each command. */
-enum { CLI_CMD_FIT = 1, CLI_CMD_SAMPLE = 2, CLI_CMD_DEMO = 4 };
+enum { CLI_CMD_FIT = 1, CLI_CMD_SAMPLE = 2, CLI_CMD_DEMO = 4, CLI_CMD_PLOT = 8 };
+
+/* Defaults of a command's options. */
+void cli_opts_init(cli_opts *o, const char *command);
 
 /* Parses argv[1..] of a subcommand into *o. Returns CLI_OK, CLI_INPUT (after
- * printing the message) or -1 when --help was asked (help printed). */
+ * printing the message) or -1 when --help was asked (help not printed). */
 int cli_parse(int cmd, int argc, char **argv, cli_opts *o);
 
 /* Fills library options from the parsed ones. */
 void cli_lib_options(const cli_opts *o, l1s_options *lib);
+
+/* The formatting thread count: --threads, else the library's default. */
+int cli_threads(const cli_opts *o);
+
+/* The name of a method as the command line spells it. */
+const char *cli_method_name(l1s_method m);
 
 /* ---- help.c ---- */
 
 void cli_help_main(void);
 void cli_help_fit(void);
 void cli_help_sample(void);
+void cli_help_plot(void);
 void cli_help_demo(void);
 void cli_help_info(void);
 
-/* ---- csv.c ---- */
+/* ---- progress.c: a progress line on stderr, per phase ---- */
 
-typedef struct cli_table {
-    const char *name;   /* path, or "<stdin>": the FILE of diagnostics */
-    size_t rows;        /* data rows */
-    size_t cols;        /* fields per row */
-    double *v;          /* rows x cols, row-major */
-    size_t *line;       /* 1-based input line of every data row */
-    char **names;       /* cols header names, or NULL without a header row */
-    size_t header_line; /* 0 without a header */
-    size_t lines;       /* number of lines in the input */
-} cli_table;
+typedef struct cli_progress cli_progress;
 
-/* Reads a whole CSV input (path NULL or "-": standard input). */
-int cli_table_read(const char *path, cli_table *t);
-void cli_table_free(cli_table *t);
+enum cli_unit { CLI_UNIT_NONE = 0, CLI_UNIT_BYTES, CLI_UNIT_ROWS, CLI_UNIT_POINTS };
+
+/* A progress display for o (NULL when it is off: --quiet, or stderr not a
+ * terminal and no --progress). Every function below is NULL-safe. */
+cli_progress *cli_progress_new(const cli_opts *o);
+/* Starts a phase: total 0 = unknown (then no fraction nor time left). */
+void cli_progress_begin(cli_progress *p, const char *what, double total, enum cli_unit unit);
+/* Work done in the phase, from any thread. */
+void cli_progress_add(cli_progress *p, double amount);
+/* Ends the phase: its summary line (amount, time, rate). */
+void cli_progress_end(cli_progress *p);
+/* Ends the phase without a summary (it failed; its diagnostic follows). */
+void cli_progress_cancel(cli_progress *p);
+void cli_progress_free(cli_progress *p);
+
+/* ---- csv.c: one CSV line at a time ---- */
+
+typedef struct cli_csv_ctx {
+    const char *name;
+    size_t expect;      /* fields per row */
+    size_t expect_line; /* the line that set it */
+    int expect_header;  /* ... and whether that line is the header */
+} cli_csv_ctx;
+
+#define CLI_CSV_BLANKS ' ' /* the "separator" of blank-separated input */
+
+/* 1 for a line with content (not blank, not a # comment). */
+int cli_csv_content(const char *ls, const char *le);
+/* The separator of a data line: comma, semicolon, tab, else blanks. */
+char cli_csv_sep(const char *ls, const char *le);
+/* Number of fields of a line. */
+size_t cli_csv_fields(const char *ls, const char *le, char sep);
+/* Parses one data line into out[0..c->expect), or prints why not. */
+int cli_csv_row(const cli_csv_ctx *c, size_t lineno, const char *ls, const char *le, char sep,
+                double *out);
+/* A header line's names (decide: only if none of the fields is a number,
+ * else *names = NULL). Returns CLI_OK or CLI_INTERNAL. */
+int cli_csv_header(const char *ls, const char *le, char sep, int decide, char ***names, size_t *n);
 
 /* Reads one number per line (blank lines and # comments skipped), e.g. the
  * parameters of sample --at. *line receives every value's 1-based line. */
 int cli_values_read(const char *path, const char **name, double **v, size_t **line, size_t *n);
+
+/* ---- input.c: readers of CSV, .npy and raw input ---- */
+
+typedef struct cli_reader cli_reader;
+
+/* Opens path (NULL or "-": standard input) in format o->in_fmt (AUTO: by
+ * extension; standard input: .npy when it starts with the .npy magic, raw
+ * when --dim is given, else CSV) and reads up to the first data row. */
+int cli_reader_open(cli_reader **r, const cli_opts *o, const char *path, cli_progress *prog);
+const char *cli_reader_name(const cli_reader *r);
+cli_format cli_reader_format(const cli_reader *r);
+/* Values per row; 0 for an input without rows. */
+size_t cli_reader_cols(const cli_reader *r);
+/* Header names (cols of them; CSV with a header row) or NULL; owned by r. */
+char **cli_reader_names(const cli_reader *r);
+/* Line of the header row, 0 without one. */
+size_t cli_reader_header_line(const cli_reader *r);
+/* Input size in bytes when known (regular files), else 0. */
+uint64_t cli_reader_size(const cli_reader *r);
+/* The next rows available: *rows rows of cols values (valid until the next
+ * call); *lines their input lines (CSV) or NULL (binary: the rows are
+ * records *first.. of the input). *rows = 0 at the end. Blocks only until
+ * some complete row has arrived, so that streams flow. */
+int cli_reader_next(cli_reader *r, const double **v, const size_t **lines, size_t *first,
+                    size_t *rows);
+void cli_reader_close(cli_reader *r);
+/* Standard input that is not a regular file (a pipe, a terminal, a socket). */
+int cli_input_is_stream(const char *path);
+
+typedef struct cli_table {
+    const char *name;   /* path, or "<stdin>": the FILE of diagnostics */
+    int binary;         /* .npy or raw: positions are records and columns */
+    size_t rows;        /* data rows */
+    size_t cols;        /* values per row */
+    double *v;          /* rows x cols, row-major */
+    size_t *line;       /* text: 1-based input line of every data row; else NULL */
+    char **names;       /* cols header names, or NULL without a header row */
+    size_t header_line; /* 0 without a header */
+    void *map;          /* v lies in this private file mapping (else malloc'ed) */
+    size_t map_len;
+} cli_table;
+
+/* Reads a whole input (see cli_reader_open). */
+int cli_table_read(const cli_opts *o, const char *path, cli_table *t, cli_progress *prog);
+void cli_table_free(cli_table *t);
+/* Frees values that came from a table (v, with its map if any). */
+void cli_values_free(double *v, void *map, size_t map_len);
+/* A diagnostic at data row `row`, column col (from 0; CLI_NO_COL: the row):
+ * FILE:LINE:COL for text (COL 1 for a row), record and column for binary. */
+void cli_table_error(const cli_table *t, size_t row, size_t col, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+/* "on line 12" or "at record 11": where a row is, for messages. */
+const char *cli_table_where(const cli_table *t, size_t row, char buf[48]);
 
 /* ---- out.c: buffered output, atomic when writing to a file ---- */
 
@@ -114,7 +245,17 @@ typedef struct cli_out cli_out;
 /* path NULL or "-": standard output. Else a temporary file next to path,
  * renamed over path by cli_out_commit. An unwritable path is CLI_INPUT. */
 int cli_out_open(cli_out **out, const char *path);
+void cli_out_write(cli_out *o, const void *p, size_t n);
 void cli_out_str(cli_out *o, const char *s);
+void cli_out_printf(cli_out *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Writes the buffer out now (streams: rows reach the reader promptly). */
+void cli_out_flush(cli_out *o);
+/* 1 when cli_out_patch can rewrite earlier bytes (a temporary file). */
+int cli_out_seekable(const cli_out *o);
+/* Rewrites n bytes at offset off (after a flush). */
+int cli_out_patch(cli_out *o, uint64_t off, const void *p, size_t n);
+/* A write already failed (errno kept for the commit's message). */
+int cli_out_failed(const cli_out *o);
 /* Flushes, closes and renames. Frees o whatever happens. */
 int cli_out_commit(cli_out *o);
 /* Discards: closes and removes the temporary file. NULL-safe. */
@@ -127,10 +268,42 @@ typedef void (*cli_row_fn)(const void *ctx, size_t r, double *vals);
 /* Writes rows [0, nrows) as %.17g, comma separated, one line each; the
  * formatting runs on up to `threads` threads, the output order is kept. */
 int cli_out_rows(cli_out *o, size_t nrows, size_t ncols, cli_row_fn fn, const void *ctx,
-                 int threads);
+                 int threads, cli_progress *prog);
 
 /* Writes one header line: names joined by commas, quoted where needed. */
 void cli_out_header(cli_out *o, size_t n, const char *const *names);
+
+/* ---- writer.c: a table of doubles as CSV, .npy or raw ---- */
+
+typedef struct cli_writer {
+    cli_out *out;
+    cli_format fmt;
+    size_t ncols;
+    size_t rows;       /* rows written */
+    size_t expect;     /* rows announced in the .npy header (SIZE_MAX: patched at the end) */
+    size_t header_len; /* .npy header bytes */
+    int threads;
+    cli_progress *prog;
+} cli_writer;
+
+/* The output format for o: --output-format, else o->output's extension,
+ * else CSV. Prints a usage error for SVG (fit/sample) and returns AUTO. */
+cli_format cli_output_format(const cli_opts *o);
+
+/* Starts a table of ncols columns (names: CSV header) and nrows rows
+ * (SIZE_MAX: unknown; .npy output then needs a seekable file). */
+int cli_writer_begin(cli_writer *w, cli_out *out, cli_format fmt, size_t ncols,
+                     const char *const *names, size_t nrows, int threads, cli_progress *prog);
+/* Rows [0, nrows) from fn. */
+int cli_writer_rows(cli_writer *w, size_t nrows, cli_row_fn fn, const void *ctx);
+/* One row (streams). */
+void cli_writer_row(cli_writer *w, const double *vals);
+/* Completes the table (.npy: the header's row count). */
+int cli_writer_end(cli_writer *w);
+/* The .npy header of a rows x cols float64 array, padded so that the data
+ * start at a multiple of 64 (min_len: pad to at least that). Returns its
+ * length (at most 256), or 0 if buf is too small. */
+size_t cli_npy_header(char *buf, size_t cap, size_t rows, size_t cols, size_t min_len);
 
 /* ---- data.c: from a table to the library, and errors back to lines ---- */
 
@@ -141,27 +314,89 @@ typedef struct cli_data {
     double *x;    /* functional: n abscissae; else NULL */
     double *y;    /* n x dim: values (functional) or points */
     char **names; /* 1 + dim column names: parameter (x or u), then values */
+    void *map;    /* y lies in this mapping of the input (see cli_table) */
+    size_t map_len;
 } cli_data;
 
+/* Column names for data of `dim` values: header names where there are
+ * any, else x, y.. / u, x, y, z... (1 + dim strings, malloc'ed). */
+char **cli_column_names(const cli_opts *o, char *const *header, size_t dim);
+void cli_names_free(char **names, size_t n);
+
 /* Reads the input of o and checks its shape (columns, point count). */
-int cli_data_load(const cli_opts *o, cli_data *data);
+int cli_data_load(const cli_opts *o, cli_data *data, cli_progress *prog);
 void cli_data_free(cli_data *data);
 
 /* Prints the diagnostic of a failed fit, mapped to the input line, and
  * returns the exit status. */
 int cli_fit_failed(const cli_opts *o, const cli_data *data, l1s_status st, const l1s_report *rep);
 
-/* Writes the header row: the parameter's name, the value columns, then
- * dJ_NAME for J = 1..derivs, then "curvature" if asked. */
-int cli_data_header(cli_out *out, const cli_data *dt, int derivs, int curvature);
+/* The names of the output columns: the parameter's name, the value
+ * columns, then dJ_NAME for J = 1..derivs, then "curvature" if asked.
+ * *n receives the count; free with cli_names_free. */
+char **cli_output_names(const cli_data *dt, int derivs, int curvature, size_t *n);
 
-/* The formatting thread count: --threads, else the library's default. */
-int cli_threads(const cli_opts *o);
+/* Fits the curve of o's data (functional or parametric): *curve; on
+ * failure the diagnostic is printed. */
+int cli_fit_curve(const cli_opts *o, cli_data *dt, l1s_curve **curve, l1s_report *rep,
+                  cli_progress *prog);
+
+/* ---- cubic.c: the natural (open) or periodic (closed) cubic spline ---- */
+
+typedef struct cli_cubic {
+    size_t n, d;
+    int closed;
+    double *u; /* n + 1 knots (closed: u[n] = the period's end) */
+    double *p; /* (n + 1) x d values (closed: row n = row 0) */
+    double *m; /* (n + 1) x d second derivatives at the knots */
+} cli_cubic;
+
+/* Interpolates the n points p (n x d) at the strictly increasing u; closed:
+ * periodic with period_end > u[n-1] (the closing segment back to p[0]).
+ * Natural end conditions (second derivative 0) when open. */
+int cli_cubic_build(cli_cubic *s, size_t n, size_t d, const double *u, const double *p, int closed,
+                    double period_end);
+/* Position and derivatives 1..nderiv (<= 3) at t: out (nderiv + 1) x d. */
+void cli_cubic_eval(const cli_cubic *s, double t, int nderiv, double *out);
+void cli_cubic_free(cli_cubic *s);
+
+/* ---- svg.c: pictures ---- */
+
+typedef struct cli_curve_view {
+    const char *label;  /* legend text */
+    const char *colour; /* stroke colour */
+    int dashed;
+    /* Either an l1spline curve or a cubic spline (exactly one set). */
+    const l1s_curve *curve;
+    const cli_cubic *cubic;
+    int comb; /* draw its curvature comb */
+} cli_curve_view;
+
+typedef struct cli_plot {
+    const char *title;
+    const char *xlabel, *ylabel;
+    int equal_axes;  /* same scale on both axes (parametric) */
+    size_t n, d;     /* data points, n x d */
+    const double *x; /* functional: abscissae (then the drawn point is (x, y[c0])) */
+    const double *p;
+    int c0, c1; /* the coordinates drawn (functional: c0 only) */
+    int zoom_set;
+    double zoom[4];
+    cli_curve_view curves[4];
+    int ncurves;
+    size_t max_vertices; /* per curve polyline */
+    size_t max_markers;
+    size_t max_teeth;
+} cli_plot;
+
+/* Writes the picture to out. */
+int cli_plot_svg(cli_out *out, const cli_plot *pl);
 
 /* ---- commands ---- */
 
 int cli_cmd_fit(int argc, char **argv);
 int cli_cmd_sample(int argc, char **argv);
+int cli_cmd_plot(int argc, char **argv);
 int cli_cmd_demo(int argc, char **argv);
 int cli_cmd_info(int argc, char **argv);
 

@@ -1,219 +1,640 @@
 /*
- * l1spline demo: a deterministic functional data set of plateaus joined by
- * steps, ramps and corners (no noise), fitted with K = 2; prints the time
- * and a few shape checks computed from the result: the L1 spline does not
- * overshoot at steps, is exactly flat inside plateaus and exactly linear
- * inside ramps.
+ * l1spline demo: a deterministic synthetic 3D scan of a machined part, a
+ * stepped plate scanned level by level along its outline (straight edges, a
+ * tangent fillet, a rectangular notch, a chamfer, a semicircular bite,
+ * vertical steps between levels, sharp corners), fitted with the local L1
+ * spline (order 2 by default), sampled, written out (.npy) and drawn (an
+ * overview and a zoom on a corner beside the natural cubic spline through
+ * the same points). The summary measures what the method promises on the
+ * result itself: straight runs stay straight; at a corner between two
+ * straight runs only the two segments touching it bend (the tie-break of
+ * the paper's Lemma 2 d: the derivative there is the mean of the two
+ * slopes), where the cubic spline overshoots and rings for many segments.
  */
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 
-enum { PLATEAU = 0, RAMP = 1 };
+#define LEVELS 5
+#define LEVEL_DZ 5.0  /* mm between levels */
+#define PER_SEG 4     /* samples per segment of the straightness check */
+#define CORNER_SEGS 8 /* segments either side of a corner in its check */
+#define CORNER_PER 32 /* samples per segment there */
+#define MIN_POINTS 5000
 
-typedef struct demo_set {
+enum { LINE, ARC };
+
+typedef struct run {
+    int kind;
+    double a[3], b[3];        /* LINE: end points */
+    double c[3], r, th0, th1; /* ARC: centre, radius, angles (plane z = c[2]) */
+    double len;
+    size_t m;      /* segments */
+    size_t i0, i1; /* first and last point (i1 = i0 + m) */
+} run;
+
+typedef struct part {
+    run *runs;
+    size_t nruns, cap;
     size_t n;
-    double *x, *y;
-    unsigned char *kind; /* PLATEAU or RAMP: the segment the point belongs to */
-    size_t *seg_lo;      /* first point of each point's segment */
-    size_t *seg_hi;      /* last point of each point's segment */
-    double *slope;       /* the ramp's slope (0 on plateaus) */
-    size_t *steps;       /* indices j where y jumps between j-1 and j */
-    size_t nsteps;
-} demo_set;
+    double *p; /* n x 3 */
+    double h;  /* nominal spacing */
+} part;
 
-static uint64_t splitmix(uint64_t *s)
+static int add_run(part *pt, run r)
 {
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-static double unit(uint64_t *s)
-{
-    return (double)(splitmix(s) >> 11) * 0x1p-53;
-}
-
-static void demo_free(demo_set *g)
-{
-    free(g->x);
-    free(g->y);
-    free(g->kind);
-    free(g->seg_lo);
-    free(g->seg_hi);
-    free(g->slope);
-    free(g->steps);
-}
-
-/* Segments of 12..211 points; abscissae with spacing in [0.5, 1.5) (on a
- * dyadic grid so that ramps are exact in floating point). A plateau starts
- * with a jump (a step) or continues the previous value (a corner); a ramp
- * always continues the previous value (a corner at either end). */
-static int generate(demo_set *g, size_t n)
-{
-    memset(g, 0, sizeof *g);
-    g->n = n;
-    g->x = malloc(n * sizeof(double));
-    g->y = malloc(n * sizeof(double));
-    g->kind = malloc(n);
-    g->seg_lo = malloc(n * sizeof(size_t));
-    g->seg_hi = malloc(n * sizeof(size_t));
-    g->slope = malloc(n * sizeof(double));
-    g->steps = malloc((n / 12 + 1) * sizeof(size_t));
-    if (!g->x || !g->y || !g->kind || !g->seg_lo || !g->seg_hi || !g->slope || !g->steps)
-        return CLI_INTERNAL;
-    uint64_t seed = 20240601;
-    double x = 0, level = 0;
-    size_t i = 0;
-    int prev = RAMP;
-    while (i < n) {
-        size_t len = 12 + (size_t)(splitmix(&seed) % 200);
-        if (len > n - i)
-            len = n - i;
-        int kind = prev == RAMP ? PLATEAU : (splitmix(&seed) % 3 == 0 ? PLATEAU : RAMP);
-        double slope = 0;
-        if (kind == PLATEAU && i > 0 && splitmix(&seed) % 4 != 0) {
-            level += (unit(&seed) < 0.5 ? -1 : 1) * (1 + floor(unit(&seed) * 64)) / 8;
-            g->steps[g->nsteps++] = i;
-        }
-        if (kind == RAMP)
-            slope = (unit(&seed) < 0.5 ? -1 : 1) * (1 + floor(unit(&seed) * 16)) / 64;
-        double x0 = i > 0 ? g->x[i - 1] : 0, y0 = level;
-        for (size_t k = 0; k < len; k++, i++) {
-            if (i > 0)
-                x += 0.5 + floor(unit(&seed) * 1024) / 1024;
-            g->x[i] = x;
-            g->y[i] = kind == RAMP ? y0 + slope * (x - x0) : level;
-            g->kind[i] = (unsigned char)kind;
-            g->seg_lo[i] = i - k;
-            g->slope[i] = slope;
-        }
-        for (size_t k = i - len; k < i; k++)
-            g->seg_hi[k] = i - 1;
-        if (kind == RAMP)
-            level = g->y[i - 1];
-        prev = kind;
+    if (pt->nruns == pt->cap) {
+        size_t cap = pt->cap ? pt->cap * 2 : 64;
+        run *nr = realloc(pt->runs, cap * sizeof *nr);
+        if (!nr)
+            return -1;
+        pt->runs = nr;
+        pt->cap = cap;
     }
-    return CLI_OK;
+    pt->runs[pt->nruns++] = r;
+    return 0;
+}
+
+static int line(part *pt, double x0, double y0, double z0, double x1, double y1, double z1)
+{
+    run r = {LINE, {x0, y0, z0}, {x1, y1, z1}, {0}, 0, 0, 0, 0, 0, 0, 0};
+    r.len = sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+    return add_run(pt, r);
+}
+
+static int arc(part *pt, double cx, double cy, double z, double rad, double th0, double th1)
+{
+    run r = {ARC, {0}, {0}, {cx, cy, z}, rad, th0, th1, fabs(th1 - th0) * rad, 0, 0, 0};
+    return add_run(pt, r);
+}
+
+/* The path: per level the outline, counter-clockwise from the bottom edge,
+ * then a vertical step up and a short diagonal in to the next level. */
+static int outline(part *pt)
+{
+    const double g = 4, pi = acos(-1.0);
+    for (int k = 0; k < LEVELS; k++) {
+        double hw = (120 - 14 * k) / 2.0, hh = (80 - 9 * k) / 2.0, z = LEVEL_DZ * k;
+        double R = 10 - k, nw = 12 - k, nd = 6, C = 10, rb = 8 - 0.5 * k;
+        int e = 0;
+        e |= line(pt, -2 * g, -hh, z, hw - R, -hh, z);
+        e |= arc(pt, hw - R, -hh + R, z, R, -pi / 2, 0); /* fillet, tangent */
+        e |= line(pt, hw, -hh + R, z, hw, hh, z);
+        e |= line(pt, hw, hh, z, nw, hh, z);
+        e |= line(pt, nw, hh, z, nw, hh - nd, z); /* the notch */
+        e |= line(pt, nw, hh - nd, z, -nw, hh - nd, z);
+        e |= line(pt, -nw, hh - nd, z, -nw, hh, z);
+        e |= line(pt, -nw, hh, z, -hw + C, hh, z);
+        e |= line(pt, -hw + C, hh, z, -hw, hh - C, z); /* chamfer */
+        e |= line(pt, -hw, hh - C, z, -hw, rb, z);
+        e |= arc(pt, -hw, 0, z, rb, pi / 2, -pi / 2); /* the bite, sharp at both ends */
+        e |= line(pt, -hw, -rb, z, -hw, -hh, z);
+        e |= line(pt, -hw, -hh, z, -3 * g, -hh, z);
+        if (k + 1 < LEVELS) {
+            double hh2 = (80 - 9 * (k + 1)) / 2.0;
+            e |= line(pt, -3 * g, -hh, z, -3 * g, -hh, z + LEVEL_DZ); /* the step */
+            e |= line(pt, -3 * g, -hh, z + LEVEL_DZ, -2 * g, -hh2, z + LEVEL_DZ);
+        }
+        if (e)
+            return -1;
+    }
+    return 0;
+}
+
+/* Points at equal steps along every run (about h apart), the runs' ends
+ * shared; exactly n points. */
+static int generate(part *pt, size_t n)
+{
+    memset(pt, 0, sizeof *pt);
+    if (outline(pt) < 0)
+        return -1;
+    double total = 0;
+    for (size_t r = 0; r < pt->nruns; r++)
+        total += pt->runs[r].len;
+    pt->h = total / (double)(n - 1);
+    size_t segs = 0, longest = 0;
+    for (size_t r = 0; r < pt->nruns; r++) {
+        run *q = &pt->runs[r];
+        q->m = (size_t)llround(q->len / pt->h);
+        if (q->m < 3)
+            q->m = 3;
+        segs += q->m;
+        if (q->len > pt->runs[longest].len)
+            longest = r;
+    }
+    /* The rounding's difference goes to the longest run. */
+    pt->runs[longest].m += (n - 1) - segs;
+    pt->n = n;
+    if (!(pt->p = malloc(n * 3 * sizeof(double))))
+        return -1;
+    size_t i = 0;
+    for (size_t r = 0; r < pt->nruns; r++) {
+        run *q = &pt->runs[r];
+        q->i0 = i ? i - 1 : 0;
+        q->i1 = q->i0 + q->m;
+        for (size_t j = r ? 1 : 0; j <= q->m; j++, i++) {
+            double f = (double)j / (double)q->m, *o = pt->p + i * 3;
+            if (q->kind == LINE) {
+                for (int c = 0; c < 3; c++)
+                    o[c] = j == q->m ? q->b[c] : q->a[c] + (q->b[c] - q->a[c]) * f;
+            } else {
+                double th = q->th0 + (q->th1 - q->th0) * f;
+                o[0] = q->c[0] + q->r * cos(th);
+                o[1] = q->c[1] + q->r * sin(th);
+                o[2] = q->c[2];
+            }
+        }
+    }
+    return i == n ? 0 : -1;
+}
+
+/* ---- measurements ---- */
+
+/* A curve to measure: the L1 spline or the cubic. */
+typedef struct meas {
+    const l1s_curve *curve;
+    const cli_cubic *cubic;
+} meas;
+
+static void eval_pos(const meas *m, size_t count, const double *t, double *out)
+{
+    if (m->curve) {
+        l1s_curve_eval(m->curve, count, t, 0, out, NULL);
+        return;
+    }
+    for (size_t k = 0; k < count; k++)
+        cli_cubic_eval(m->cubic, t[k], 0, out + 3 * k);
+}
+
+static double seg_dist(const double *p, const double *a, const double *b)
+{
+    double ab[3], ap[3], l2 = 0, s = 0;
+    for (int c = 0; c < 3; c++) {
+        ab[c] = b[c] - a[c];
+        ap[c] = p[c] - a[c];
+        l2 += ab[c] * ab[c];
+        s += ap[c] * ab[c];
+    }
+    s = l2 > 0 ? s / l2 : 0;
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    double d2 = 0;
+    for (int c = 0; c < 3; c++) {
+        double e = ap[c] - s * ab[c];
+        d2 += e * e;
+    }
+    return sqrt(d2);
+}
+
+typedef struct straight {
+    size_t runs, straight;
+    double worst;     /* largest deviation / run length over interior segments */
+    double end_worst; /* largest deviation on the end segments, in units of h */
+} straight;
+
+/* Every straight run: the curve on its interior segments (all but the first
+ * and the last) against the segment between the run's end points. */
+static int check_straight(const part *pt, const double *u, const meas *m, straight *s)
+{
+    memset(s, 0, sizeof *s);
+    enum { B = 8192 };
+    double *t = malloc(B * sizeof(double)), *v = malloc(B * 3 * sizeof(double));
+    if (!t || !v) {
+        free(t);
+        free(v);
+        return -1;
+    }
+    for (size_t r = 0; r < pt->nruns; r++) {
+        const run *q = &pt->runs[r];
+        if (q->kind != LINE)
+            continue;
+        const double *a = pt->p + q->i0 * 3, *b = pt->p + q->i1 * 3;
+        double worst = 0;
+        for (size_t i = q->i0; i < q->i1;) {
+            size_t k = 0, first = i;
+            for (; i < q->i1 && k + PER_SEG <= B; i++)
+                for (int j = 1; j < PER_SEG; j++)
+                    t[k++] = u[i] + (u[i + 1] - u[i]) * ((double)j / PER_SEG);
+            eval_pos(m, k, t, v);
+            for (size_t e = 0; e < k; e++) {
+                size_t seg = first + e / (PER_SEG - 1);
+                double dd = seg_dist(v + 3 * e, a, b);
+                if (seg == q->i0 || seg + 1 == q->i1)
+                    s->end_worst = fmax(s->end_worst, dd / pt->h);
+                else
+                    worst = fmax(worst, dd);
+            }
+        }
+        s->runs++;
+        s->straight += worst <= 1e-9 * q->len;
+        s->worst = fmax(s->worst, worst / q->len);
+    }
+    free(t);
+    free(v);
+    return 0;
+}
+
+typedef struct corners {
+    size_t count;
+    double worst;      /* largest distance from the two runs, units of h */
+    size_t at;         /* its corner point */
+    double near_worst; /* on the segments touching a corner */
+    double far_worst;  /* on the others, 2..CORNER_SEGS away */
+} corners;
+
+/* Corners between two straight runs: the curve over CORNER_SEGS segments
+ * either side against the two runs' segments. */
+static int check_corners(const part *pt, const double *u, const meas *m, corners *cs,
+                         size_t *corner_list, size_t *ncorner)
+{
+    memset(cs, 0, sizeof *cs);
+    double t[2 * CORNER_SEGS * CORNER_PER], v[2 * CORNER_SEGS * CORNER_PER * 3];
+    size_t nc = 0;
+    for (size_t r = 0; r + 1 < pt->nruns; r++) {
+        const run *qa = &pt->runs[r], *qb = &pt->runs[r + 1];
+        if (qa->kind != LINE || qb->kind != LINE)
+            continue;
+        size_t c = qa->i1, lo = c - CORNER_SEGS, hi = c + CORNER_SEGS;
+        if (qa->m < CORNER_SEGS)
+            lo = qa->i0;
+        if (qb->m < CORNER_SEGS)
+            hi = qb->i1;
+        size_t k = 0;
+        for (size_t i = lo; i < hi; i++)
+            for (int j = 0; j < CORNER_PER; j++)
+                t[k++] = u[i] + (u[i + 1] - u[i]) * ((double)j / CORNER_PER);
+        eval_pos(m, k, t, v);
+        const double *pa = pt->p + qa->i0 * 3, *pc = pt->p + c * 3, *pb = pt->p + qb->i1 * 3;
+        for (size_t e = 0; e < k; e++) {
+            size_t seg = lo + e / CORNER_PER;
+            double dd = fmin(seg_dist(v + 3 * e, pa, pc), seg_dist(v + 3 * e, pc, pb)) / pt->h;
+            if (dd > cs->worst)
+                cs->worst = dd, cs->at = c;
+            if (seg + 1 == c || seg == c)
+                cs->near_worst = fmax(cs->near_worst, dd);
+            else
+                cs->far_worst = fmax(cs->far_worst, dd);
+        }
+        if (corner_list)
+            corner_list[nc] = c;
+        nc++;
+    }
+    cs->count = nc;
+    if (ncorner)
+        *ncorner = nc;
+    return 0;
+}
+
+/* ---- output files ---- */
+
+static char *join(const char *dir, const char *name)
+{
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *s = malloc(n);
+    if (s)
+        snprintf(s, n, "%s/%s", dir, name);
+    return s;
+}
+
+typedef struct knot_rows {
+    const double *u, *d[3];
+    size_t n, d_dim;
+    int nblocks; /* D^0..D^(nblocks-1) */
+} knot_rows;
+
+static void knot_row(const void *ctx, size_t r, double *vals)
+{
+    const knot_rows *k = ctx;
+    vals[0] = k->u[r];
+    for (int j = 0; j < k->nblocks; j++)
+        memcpy(vals + 1 + (size_t)j * k->d_dim, k->d[j] + r * k->d_dim, k->d_dim * sizeof(double));
+}
+
+typedef struct sample_ctx {
+    const double *t, *v;
+} sample_ctx;
+
+static void sample_row(const void *ctx, size_t r, double *vals)
+{
+    const sample_ctx *s = ctx;
+    vals[0] = s->t[r];
+    memcpy(vals + 1, s->v + 3 * r, 3 * sizeof(double));
+}
+
+static int write_table(const char *path, size_t rows, size_t cols, cli_row_fn fn, const void *ctx,
+                       cli_progress *prog, double *secs, double *bytes)
+{
+    double t0 = cli_now();
+    cli_out *out;
+    int rc = cli_out_open(&out, path);
+    if (rc != CLI_OK)
+        return rc;
+    char what[600];
+    snprintf(what, sizeof what, "writing %s", path);
+    cli_progress_begin(prog, what, (double)rows, CLI_UNIT_ROWS);
+    cli_writer w;
+    rc = cli_writer_begin(&w, out, CLI_FMT_NPY, cols, NULL, rows, 1, prog);
+    if (rc == CLI_OK)
+        rc = cli_writer_rows(&w, rows, fn, ctx);
+    if (rc == CLI_OK)
+        rc = cli_writer_end(&w);
+    cli_progress_end(prog);
+    *bytes = (double)(w.header_len + rows * cols * sizeof(double));
+    if (rc == CLI_OK || cli_out_failed(out))
+        rc = cli_out_commit(out);
+    else
+        cli_out_abort(out);
+    *secs = cli_now() - t0;
+    return rc;
+}
+
+static int write_svg(const char *path, const cli_plot *pl, double *secs, double *bytes)
+{
+    double t0 = cli_now();
+    cli_out *out;
+    int rc = cli_out_open(&out, path);
+    if (rc != CLI_OK)
+        return rc;
+    rc = cli_plot_svg(out, pl);
+    rc = rc == CLI_OK || cli_out_failed(out) ? cli_out_commit(out) : (cli_out_abort(out), rc);
+    *secs = cli_now() - t0;
+    struct stat st;
+    *bytes = stat(path, &st) == 0 ? (double)st.st_size : 0;
+    return rc;
+}
+
+static void stage(const char *what, double secs, double amount, const char *unit)
+{
+    char rate[64] = "";
+    if (amount > 0 && secs > 0) {
+        double r = amount / secs;
+        const char *pre = r >= 1e9 ? "G" : r >= 1e6 ? "M" : r >= 1e3 ? "k" : "";
+        double sc = r >= 1e9 ? 1e9 : r >= 1e6 ? 1e6 : r >= 1e3 ? 1e3 : 1;
+        snprintf(rate, sizeof rate, "%8.2f %s%s/s", r / sc, pre, unit);
+    }
+    printf("  %-44s %8.3f s  %s\n", what, secs, rate);
 }
 
 int cli_cmd_demo(int argc, char **argv)
 {
-    cli_opts o = {.command = "demo", .order = 2, .points = 1000000};
+    cli_opts o;
+    cli_opts_init(&o, "demo");
     int rc = cli_parse(CLI_CMD_DEMO, argc, argv, &o);
     if (rc != CLI_OK)
         return rc < 0 ? (cli_help_demo(), CLI_OK) : rc;
-    demo_set g;
-    size_t n = o.points, K = (size_t)o.order;
-    double *all = NULL;
-    l1s_curve *curve = NULL;
-    if (generate(&g, n) != CLI_OK || !(all = malloc((K + 1) * n * sizeof(double)))) {
-        cli_error("out of memory");
-        rc = CLI_INTERNAL;
-        goto end;
+    if (o.points < MIN_POINTS) {
+        cli_error("--points: at least %d for the demo's part, got %zu", MIN_POINTS, o.points);
+        return CLI_INPUT;
     }
-    memcpy(all, g.y, n * sizeof(double));
+    if (mkdir(o.outdir, 0777) != 0 && errno != EEXIST) {
+        cli_error("cannot create '%s': %s", o.outdir, strerror(errno));
+        return CLI_INPUT;
+    }
+    struct stat dst;
+    if (stat(o.outdir, &dst) != 0 || !S_ISDIR(dst.st_mode)) {
+        cli_error("cannot write into '%s': %s", o.outdir, strerror(ENOTDIR));
+        return CLI_INPUT;
+    }
+    cli_progress *prog = cli_progress_new(&o);
+    char *f_fit = join(o.outdir, "fit.npy"), *f_samples = join(o.outdir, "samples.npy");
+    char *f_over = join(o.outdir, "overview.svg"), *f_corner = join(o.outdir, "corner.svg");
+    size_t n = o.points, K = (size_t)o.order, nsamples = n;
+    part pt = {0};
+    double *u = NULL, *all = NULL, *ts = NULL, *vs = NULL;
+    size_t *clist = NULL;
+    l1s_curve *curve = NULL;
+    cli_cubic cubic = {0};
+    if (!f_fit || !f_samples || !f_over || !f_corner)
+        goto nomem;
+
+    /* 1. The part. */
+    double t0 = cli_now();
+    cli_progress_begin(prog, "generating the part", 0, CLI_UNIT_NONE);
+    if (generate(&pt, n) < 0)
+        goto nomem;
+    cli_progress_end(prog);
+    double t_gen = cli_now() - t0;
+
+    /* 2. The fit: D^1..D^K, then the spline (copies them). */
+    if (!(u = malloc(n * sizeof(double))) || !(all = malloc((K + 1) * n * 3 * sizeof(double))))
+        goto nomem;
+    memcpy(all, pt.p, n * 3 * sizeof(double));
     l1s_options lib;
     cli_lib_options(&o, &lib);
     l1s_report rep;
-    double t0 = cli_now();
-    l1s_status st = l1s_fit_functional(n, 1, g.x, g.y, &lib, all + n, &rep);
-    double dt = cli_now() - t0;
+    char what[128];
+    snprintf(what, sizeof what, "fitting %zu points", n);
+    cli_progress_begin(prog, what, 0, CLI_UNIT_POINTS);
+    t0 = cli_now();
+    l1s_status st = l1s_fit_curve(n, 3, pt.p, NULL, &lib, u, all + n * 3, &rep);
+    double t_fit = cli_now() - t0;
+    cli_progress_add(prog, (double)n);
+    cli_progress_end(prog);
     if (st != L1S_OK) {
         cli_error("demo: fit failed: %s", l1s_status_message(st));
         rc = CLI_INTERNAL;
         goto end;
     }
-    st = l1s_curve_from_derivs(&curve, n, 1, o.order, 0, g.x, 0, all);
+    cli_progress_begin(prog, "building the spline", 0, CLI_UNIT_NONE);
+    t0 = cli_now();
+    st = l1s_curve_from_derivs(&curve, n, 3, o.order, 0, u, 0, all);
+    double t_build = cli_now() - t0;
+    cli_progress_end(prog);
     if (st != L1S_OK) {
         cli_error("demo: building the spline failed: %s", l1s_status_message(st));
         rc = CLI_INTERNAL;
         goto end;
     }
+    free(all);
+    all = NULL;
 
-    /* Overshoot (the Heaviside property): at every step between two
-     * plateaus, the spline on the four intervals either side of the jump
-     * against the two levels. */
-    double worst = 0;
-    size_t at_worst = 0, heaviside = 0;
-    enum { PER = 32 };
-    for (size_t s = 0; s < g.nsteps; s++) {
-        size_t j = g.steps[s];
-        if (g.kind[j - 1] != PLATEAU || g.kind[j] != PLATEAU || j - 1 < g.seg_lo[j - 1] + 4 ||
-            j + 4 > g.seg_hi[j])
-            continue;
-        heaviside++;
-        size_t lo = j - 5, hi = j + 4;
-        double dmin = INFINITY, dmax = -INFINITY;
-        for (size_t i = lo; i <= hi; i++) {
-            dmin = fmin(dmin, g.y[i]);
-            dmax = fmax(dmax, g.y[i]);
-        }
-        double t[PER], v[PER];
-        for (size_t i = lo; i < hi; i++) {
-            for (int k = 0; k < PER; k++)
-                t[k] = g.x[i] + (g.x[i + 1] - g.x[i]) * (k + 0.5) / PER;
-            if (l1s_curve_eval(curve, PER, t, 0, v, NULL) != L1S_OK)
-                continue;
-            double jump = fabs(g.y[j] - g.y[j - 1]);
-            for (int k = 0; k < PER; k++) {
-                double over = fmax(v[k] - dmax, dmin - v[k]) / jump;
-                if (over > worst)
-                    worst = over, at_worst = j;
-            }
-        }
-    }
+    /* 3. The fit to fit.npy: u, D^0, D^1..D^K per point, from the curve. */
+    knot_rows kr = {l1s_curve_params(curve), {NULL}, n, 3, o.order + 1};
+    double t_wfit, b_wfit;
+    for (int j = 0; j <= o.order && j < 3; j++)
+        kr.d[j] = l1s_curve_derivs(curve, j);
+    if (kr.nblocks > 3)
+        kr.nblocks = 3; /* the file holds D^0..D^2 at most */
+    if ((rc = write_table(f_fit, n, 1 + (size_t)kr.nblocks * 3, knot_row, &kr, prog, &t_wfit,
+                          &b_wfit)) != CLI_OK)
+        goto end;
 
-    /* Flat and linear parts: D^1..D^K at points 2K inside their segment
-     * (their windows, iterated K times, see only that segment). */
-    size_t flat = 0, flat_exact = 0, lin = 0, lin_exact = 0;
-    double lin_err = 0;
-    const double *d1 = all + n;
-    for (size_t i = 0; i < n; i++) {
-        if (i < g.seg_lo[i] + 2 * K || i + 2 * K > g.seg_hi[i])
-            continue;
-        int zero_higher = 1;
-        for (size_t j = 2; j <= K; j++)
-            zero_higher &= all[j * n + i] == 0;
-        if (g.kind[i] == PLATEAU) {
-            flat++;
-            flat_exact += d1[i] == 0 && zero_higher;
-        } else {
-            lin++;
-            lin_exact += d1[i] == g.slope[i] && zero_higher;
-            lin_err = fmax(lin_err, fabs(d1[i] - g.slope[i]) / fabs(g.slope[i]));
-        }
+    /* 4. Samples, uniform in the parameter. */
+    if (!(ts = malloc(nsamples * sizeof(double))) || !(vs = malloc(nsamples * 3 * sizeof(double))))
+        goto nomem;
+    cli_progress_begin(prog, "sampling", 0, CLI_UNIT_NONE);
+    t0 = cli_now();
+    if (l1s_curve_sample(curve, nsamples, L1S_BY_PARAM, ts) != L1S_OK ||
+        l1s_curve_eval(curve, nsamples, ts, 0, vs, NULL) != L1S_OK) {
+        cli_error("demo: sampling failed");
+        rc = CLI_INTERNAL;
+        goto end;
     }
+    double t_sample = cli_now() - t0;
+    cli_progress_end(prog);
+    sample_ctx sc = {ts, vs};
+    double t_wsamp, b_wsamp;
+    if ((rc = write_table(f_samples, nsamples, 4, sample_row, &sc, prog, &t_wsamp, &b_wsamp)) !=
+        CLI_OK)
+        goto end;
+    free(ts);
+    free(vs);
+    ts = vs = NULL;
+
+    /* 5. The cubic spline through the same points. */
+    cli_progress_begin(prog, "cubic spline", 0, CLI_UNIT_NONE);
+    t0 = cli_now();
+    if (cli_cubic_build(&cubic, n, 3, l1s_curve_params(curve), pt.p, 0, 0) != CLI_OK)
+        goto nomem;
+    double t_cubic = cli_now() - t0;
+    cli_progress_end(prog);
+
+    /* 6. Shape. */
+    cli_progress_begin(prog, "measuring", 0, CLI_UNIT_NONE);
+    t0 = cli_now();
+    meas ml = {curve, NULL}, mc = {NULL, &cubic};
+    straight sl, scub;
+    corners cl, ccub;
+    size_t ncorner = 0;
+    if (!(clist = malloc(pt.nruns * sizeof(size_t))))
+        goto nomem;
+    const double *uk = l1s_curve_params(curve);
+    if (check_straight(&pt, uk, &ml, &sl) < 0 || check_straight(&pt, uk, &mc, &scub) < 0)
+        goto nomem;
+    check_corners(&pt, uk, &ml, &cl, clist, &ncorner);
+    check_corners(&pt, uk, &mc, &ccub, NULL, NULL);
+    double t_meas = cli_now() - t0;
+    cli_progress_end(prog);
+
+    /* 7. Pictures: the whole part from above, and the first level's
+     * top right corner (the fourth run's start) with the cubic spline. */
+    cli_progress_begin(prog, "drawing", 0, CLI_UNIT_NONE);
+    char title[256], l1[128];
+    snprintf(l1, sizeof l1, "local L1 spline C^%d (order %d)", o.order, o.order);
+    snprintf(title, sizeof title, "l1spline demo: machined part, %zu points, %s", n, l1);
+    cli_plot pl;
+    memset(&pl, 0, sizeof pl);
+    pl.title = title;
+    pl.xlabel = "x (mm)";
+    pl.ylabel = "y (mm)";
+    pl.equal_axes = 1;
+    pl.n = n;
+    pl.d = 3;
+    pl.p = pt.p;
+    pl.c0 = 0;
+    pl.c1 = 1;
+    pl.max_vertices = 4000;
+    pl.max_markers = 1500;
+    pl.max_teeth = 600;
+    pl.curves[0] = (cli_curve_view){l1, "#1f5fbf", 0, curve, NULL, 0};
+    pl.ncurves = 1;
+    double t_over, b_over, t_corner, b_corner;
+    if ((rc = write_svg(f_over, &pl, &t_over, &b_over)) != CLI_OK)
+        goto end;
+    size_t c = pt.runs[3].i0; /* (hw, hh) of level 0 */
+    const double *pc = pt.p + c * 3;
+    pl.zoom_set = 1;
+    pl.zoom[0] = pc[0] - 4.2 * pt.h;
+    pl.zoom[1] = pc[0] + 0.6 * pt.h;
+    pl.zoom[2] = pc[1] - 3.4 * pt.h;
+    pl.zoom[3] = pc[1] + 0.45 * pt.h;
+    char title2[256];
+    snprintf(title2, sizeof title2, "corner zoom: %s vs natural cubic spline (%zu points)", l1, n);
+    pl.title = title2;
+    pl.curves[0].comb = 1;
+    pl.curves[1] = (cli_curve_view){"natural cubic spline C^2", "#d62728", 1, NULL, &cubic, 1};
+    pl.ncurves = 2;
+    pl.max_teeth = 160;
+    if ((rc = write_svg(f_corner, &pl, &t_corner, &b_corner)) != CLI_OK)
+        goto end;
+    cli_progress_end(prog);
+
+    /* The summary. */
     int threads = o.engine == L1S_ENGINE_SERIAL ? 1
                   : o.threads > 0               ? o.threads
                                                 : l1s_default_threads();
     static const char *const engines[] = {"auto", "serial", "batch", "pipeline"};
-    char all_d[32], high_d[32];
-    snprintf(all_d, sizeof all_d, K == 1 ? "D^1" : "D^1..D^%d", o.order);
-    snprintf(high_d, sizeof high_d, K == 2 ? ", D^2" : ", D^2..D^%d", o.order);
-    printf("l1spline demo: %zu points (plateaus, steps, ramps, corners; no noise), K = %d\n", n,
-           o.order);
-    printf("fit:       %.3f s, %.2f million points/s (engine %s, %d thread%s)\n", dt,
-           dt > 0 ? (double)n / dt * 1e-6 : 0.0, engines[o.engine], threads,
-           threads == 1 ? "" : "s");
-    printf("steps:     %zu, %zu between plateaus: largest overshoot %.3g of the step%s\n", g.nsteps,
-           heaviside, worst, worst > 0 ? "" : " (none)");
-    if (worst > 0)
-        printf("           (at x = %.17g)\n", g.x[at_worst]);
-    printf("plateaus:  %zu of %zu interior points have %s exactly 0\n", flat_exact, flat, all_d);
-    printf("ramps:     %zu of %zu interior points have D^1 exactly the slope%s%s (largest "
-           "relative D^1 error %.3g)\n",
-           lin_exact, lin, K > 1 ? high_d : "", K > 1 ? " exactly 0" : "", lin_err);
+    size_t nlines = 0, narcs = 0;
+    for (size_t r = 0; r < pt.nruns; r++)
+        pt.runs[r].kind == LINE ? nlines++ : narcs++;
+    printf("l1spline demo: a synthetic 3D scan of a machined part (deterministic)\n");
+    printf("  %zu points along the outline of a stepped plate, %d levels %g mm apart: %zu "
+           "straight runs,\n  %zu circular arcs, %zu sharp corners between straight runs; "
+           "point spacing h = %.3g mm\n",
+           n, LEVELS, LEVEL_DZ, nlines, narcs, ncorner, pt.h);
+    printf("  fit: local L1 spline C^%d (order %d, degree %d), chordal parameters, engine %s, "
+           "%d thread%s\n\n",
+           o.order, o.order, 2 * o.order + 1, engines[o.engine], threads, threads == 1 ? "" : "s");
+    printf("stage                                              time     throughput\n");
+    stage("generate the points", t_gen, (double)n, "points");
+    snprintf(what, sizeof what, "fit D^1..D^%d", o.order);
+    stage(what, t_fit, (double)n, "points");
+    stage("build the spline (Hermite segments)", t_build, (double)n, "points");
+    snprintf(what, sizeof what, "write fit.npy (%.1f MB)", b_wfit * 1e-6);
+    stage(what, t_wfit, b_wfit, "B");
+    snprintf(what, sizeof what, "sample %zu parameters", nsamples);
+    stage(what, t_sample, (double)nsamples, "samples");
+    snprintf(what, sizeof what, "write samples.npy (%.1f MB)", b_wsamp * 1e-6);
+    stage(what, t_wsamp, b_wsamp, "B");
+    stage("natural cubic spline (tridiagonal solve)", t_cubic, (double)n, "points");
+    stage("shape checks (both splines)", t_meas, 0, "");
+    snprintf(what, sizeof what, "overview.svg (%.0f kB)", b_over * 1e-3);
+    stage(what, t_over, 0, "");
+    snprintf(what, sizeof what, "corner.svg (%.0f kB)", b_corner * 1e-3);
+    stage(what, t_corner, 0, "");
+    printf("\nstraight runs: the spline sampled at %d points per segment on every interior "
+           "segment of a\nrun (all but the first and the last), its largest distance from the "
+           "straight segment\nbetween the run's end points; \"straight\" when below 1e-9 x the "
+           "run's length.\n",
+           PER_SEG - 1);
+    printf("  L1 spline:    %zu of %zu runs straight (largest distance %.2g x run length)\n",
+           sl.straight, sl.runs, sl.worst);
+    printf("  cubic spline: %zu of %zu runs straight (largest distance %.2g x run length)\n",
+           scub.straight, scub.runs, scub.worst);
+    printf("\ncorners: the spline sampled at %d points per segment over the %d segments either "
+           "side of\neach corner between two straight runs, its largest distance from the two "
+           "runs, in h:\n",
+           CORNER_PER, CORNER_SEGS);
+    printf("  L1 spline:    %.3g h, all of it on the two segments touching a corner (the "
+           "others: %.2g h)\n",
+           cl.worst, cl.far_worst);
+    printf("  cubic spline: %.3g h, and still %.2g h on the segments 2 to %d away from the "
+           "corner\n",
+           ccub.worst, ccub.far_worst, CORNER_SEGS);
+    printf("  The L1 spline's bend is the paper's tie-break (Lemma 2 d): at a corner point the\n"
+           "  derivative is the mean of the two slopes, so the two segments touching the corner\n"
+           "  bulge outwards by up to %.0f %% of a segment; the runs beyond stay straight.\n"
+           "  The cubic spline's deviation is %.2g times as large and rings along both runs.\n",
+           cl.worst * 100, cl.worst > 0 ? ccub.worst / cl.worst : 0.0);
+    printf("\nfiles in %s/: fit.npy (u, x, y, z, D^1%s per point), samples.npy (u, x, y, z),\n"
+           "  overview.svg (from above), corner.svg (a corner, with the cubic spline and both "
+           "curvature combs)\n",
+           o.outdir, kr.nblocks > 2 ? ", D^2" : "");
     fflush(stdout);
     rc = ferror(stdout) ? CLI_INTERNAL : CLI_OK;
+    goto end;
+nomem:
+    cli_error("out of memory");
+    rc = CLI_INTERNAL;
 end:
+    cli_progress_free(prog);
+    cli_cubic_free(&cubic);
     l1s_curve_free(curve);
+    free(pt.runs);
+    free(pt.p);
+    free(u);
     free(all);
-    demo_free(&g);
+    free(ts);
+    free(vs);
+    free(clist);
+    free(f_fit);
+    free(f_samples);
+    free(f_over);
+    free(f_corner);
     return rc;
 }

@@ -143,9 +143,32 @@ typedef struct sampler {
     size_t dim;
     int nd; /* derivatives evaluated: --derivs, at least 2 for a graph's curvature */
     double *t, *out, *kappa;
-    cli_out *w;
+    cli_out *out_file;
+    cli_format fmt;
+    const cli_data *dt;
+    cli_writer w;
     int threads;
+    cli_progress *prog;
 } sampler;
+
+/* The table's header, once the number of samples is known. */
+static int begin(sampler *s, size_t count)
+{
+    size_t n;
+    char **names = cli_output_names(s->dt, s->o->derivs, s->o->curvature, &n);
+    if (!names) {
+        cli_error("out of memory");
+        return CLI_INTERNAL;
+    }
+    char what[600];
+    snprintf(what, sizeof what, "sampling into %s",
+             cli_is_stdio(s->o->output) ? "<stdout>" : s->o->output);
+    cli_progress_begin(s->prog, what, (double)count, CLI_UNIT_ROWS);
+    int rc = cli_writer_begin(&s->w, s->out_file, s->fmt, n, (const char *const *)names, count,
+                              s->threads, s->prog);
+    cli_names_free(names, n);
+    return rc;
+}
 
 /* Evaluates and writes samples t[0..count). */
 static int emit(sampler *s, size_t count)
@@ -170,7 +193,7 @@ static int emit(sampler *s, size_t count)
         for (size_t k = 0; k < count; k++)
             memmove(s->out + k * want, s->out + k * have, want * sizeof(double));
     sample_rows r = {s->t, s->out, o->curvature ? s->kappa : NULL, dim, o->derivs};
-    return cli_out_rows(s->w, count, 1 + want + (o->curvature ? 1 : 0), sample_row, &r, s->threads);
+    return cli_writer_rows(&s->w, count, sample_row, &r);
 }
 
 static int run_count(sampler *s, const arclen *a)
@@ -193,7 +216,7 @@ static int run_count(sampler *s, const arclen *a)
         return CLI_INTERNAL;
     }
     double *keep = s->t;
-    int rc = CLI_OK;
+    int rc = begin(s, count);
     for (size_t k = 0; k < count && rc == CLI_OK; k += CHUNK) {
         size_t here = count - k < CHUNK ? count - k : CHUNK;
         s->t = t + k;
@@ -218,7 +241,7 @@ static int run_step(sampler *s, const arclen *a)
     size_t count = (size_t)floor(q) + 1;
     if (closed && (double)(count - 1) * step >= span && count > 1)
         count--;
-    int rc = CLI_OK;
+    int rc = begin(s, count);
     for (size_t k = 0; k < count && rc == CLI_OK; k += CHUNK) {
         size_t here = count - k < CHUNK ? count - k : CHUNK;
         for (size_t i = 0; i < here; i++) {
@@ -261,6 +284,7 @@ static int run_at(sampler *s, const arclen *a)
         free(line);
         return CLI_INPUT;
     }
+    rc = begin(s, n);
     for (size_t k = 0; k < n && rc == CLI_OK; k += CHUNK) {
         size_t here = n - k < CHUNK ? n - k : CHUNK;
         for (size_t i = 0; i < here; i++) {
@@ -281,33 +305,32 @@ static int run_at(sampler *s, const arclen *a)
 
 int cli_cmd_sample(int argc, char **argv)
 {
-    cli_opts o = {.command = "sample", .order = 1};
+    cli_opts o;
+    cli_opts_init(&o, "sample");
     int rc = cli_parse(CLI_CMD_SAMPLE, argc, argv, &o);
     if (rc != CLI_OK)
         return rc < 0 ? (cli_help_sample(), CLI_OK) : rc;
+    cli_format fmt = cli_output_format(&o);
+    if (fmt == CLI_FMT_AUTO)
+        return CLI_INPUT;
     cli_out *out;
     if ((rc = cli_out_open(&out, o.output)) != CLI_OK)
         return rc;
+    cli_progress *prog = cli_progress_new(&o);
     cli_data dt;
-    if ((rc = cli_data_load(&o, &dt)) != CLI_OK) {
+    if ((rc = cli_data_load(&o, &dt, prog)) != CLI_OK) {
+        cli_progress_free(prog);
         cli_out_abort(out);
         return rc;
     }
-    l1s_options lib;
-    cli_lib_options(&o, &lib);
     l1s_report rep;
     l1s_curve *curve = NULL;
-    l1s_status st = o.functional
-                        ? l1s_curve_fit_functional(&curve, dt.n, dt.dim, dt.x, dt.y, &lib, &rep)
-                        : l1s_curve_fit(&curve, dt.n, dt.dim, dt.y, NULL, &lib, &rep);
-    sampler s = {&o, curve, dt.dim, o.derivs, NULL, NULL, NULL, out, cli_threads(&o)};
+    sampler s = {&o,  NULL, dt.dim, o.derivs,        NULL, NULL, NULL, out,
+                 fmt, &dt,  {0},    cli_threads(&o), prog};
     arclen a = {0};
-    if (st != L1S_OK) {
-        rc = cli_fit_failed(&o, &dt, st, &rep);
+    if ((rc = cli_fit_curve(&o, &dt, &curve, &rep, prog)) != CLI_OK)
         goto end;
-    }
-    if (o.drop_duplicates && !o.quiet)
-        cli_error("dropped %zu duplicate point%s", rep.dropped, rep.dropped == 1 ? "" : "s");
+    s.curve = curve;
     if (o.curvature && o.functional && s.nd < 2)
         s.nd = 2;
     s.t = malloc(CHUNK * sizeof(double));
@@ -323,21 +346,22 @@ int cli_cmd_sample(int argc, char **argv)
         cli_error("sample: arc length failed");
         goto end;
     }
-    if ((rc = cli_data_header(out, &dt, o.derivs, o.curvature)) != CLI_OK)
-        goto end;
     rc = o.mode == CLI_SAMPLE_COUNT  ? run_count(&s, &a)
          : o.mode == CLI_SAMPLE_STEP ? run_step(&s, &a)
                                      : run_at(&s, &a);
+    if (rc == CLI_OK)
+        rc = cli_writer_end(&s.w);
+    cli_progress_end(prog);
 end:
+    cli_progress_free(prog);
     arclen_free(&a);
     free(s.t);
     free(s.out);
     free(s.kappa);
     l1s_curve_free(curve);
     cli_data_free(&dt);
-    if (rc != CLI_OK) {
-        cli_out_abort(out);
-        return rc;
-    }
-    return cli_out_commit(out);
+    if (rc == CLI_OK || cli_out_failed(out))
+        return cli_out_commit(out);
+    cli_out_abort(out);
+    return rc;
 }

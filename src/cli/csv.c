@@ -1,11 +1,9 @@
 /*
- * CSV input. The whole input is read into one buffer (files and pipes
- * alike) and parsed in place with cli_strtod (strtod's results, faster): no
- * per-line copies, one allocation for the values sized from the number of
- * newlines.
- * Separators: comma, semicolon, tab, or runs of blanks, detected from the
- * first data line; blanks around fields are allowed; blank lines and lines
- * starting with '#' are skipped (but counted for line numbers).
+ * CSV, one line at a time (input.c feeds it lines from its blocks), and the
+ * one-number-per-line files of sample --at. Separators: comma, semicolon,
+ * tab, or runs of blanks, detected from the first data line; blanks around
+ * fields are allowed; blank lines and lines starting with '#' are skipped
+ * (but counted for line numbers).
  */
 #include <ctype.h>
 #include <errno.h>
@@ -18,18 +16,13 @@
 
 #include "cli.h"
 
-#define WS ' ' /* "separator" of blank-separated input */
-
-static int is_stdin(const char *path)
-{
-    return !path || strcmp(path, "-") == 0;
-}
+#define WS CLI_CSV_BLANKS
 
 /* Reads everything, NUL-terminated. */
 static int slurp(const char *path, char **out, size_t *len_out)
 {
-    FILE *f = is_stdin(path) ? stdin : fopen(path, "rb");
-    const char *shown = is_stdin(path) ? "<stdin>" : path;
+    FILE *f = cli_is_stdio(path) ? stdin : fopen(path, "rb");
+    const char *shown = cli_is_stdio(path) ? "<stdin>" : path;
     if (!f) {
         cli_error("cannot open '%s': %s", shown, strerror(errno));
         return CLI_INPUT;
@@ -117,7 +110,7 @@ static int next_line(cursor *c, const char **ls, const char **le, size_t *lineno
     return 0;
 }
 
-static char detect_sep(const char *ls, const char *le)
+char cli_csv_sep(const char *ls, const char *le)
 {
     size_t n = (size_t)(le - ls);
     if (memchr(ls, ',', n))
@@ -159,7 +152,7 @@ static const char *field_end(const char *p, const char *le, char sep)
 }
 
 /* Number of fields of a line (for the ragged-row message only). */
-static size_t count_fields(const char *ls, const char *le, char sep)
+size_t cli_csv_fields(const char *ls, const char *le, char sep)
 {
     size_t k = 0;
     const char *p = ls;
@@ -177,14 +170,8 @@ static size_t count_fields(const char *ls, const char *le, char sep)
     }
 }
 
-typedef struct parse_ctx {
-    const char *name;
-    size_t expect;      /* fields per row */
-    size_t expect_line; /* the line that set it */
-    int expect_header;  /* ... and whether that line is the header */
-} parse_ctx;
-
-static int bad_number(const parse_ctx *c, size_t lineno, size_t col, const char *fs, const char *fe)
+static int bad_number(const cli_csv_ctx *c, size_t lineno, size_t col, const char *fs,
+                      const char *fe)
 {
     char tok[64];
     cli_error_at(c->name, lineno, col, "not a number: '%s'", cli_token(fs, (size_t)(fe - fs), tok));
@@ -192,8 +179,8 @@ static int bad_number(const parse_ctx *c, size_t lineno, size_t col, const char 
 }
 
 /* Parses one data line into out[0..expect). */
-static int parse_row(const parse_ctx *c, size_t lineno, const char *ls, const char *le, char sep,
-                     double *out)
+int cli_csv_row(const cli_csv_ctx *c, size_t lineno, const char *ls, const char *le, char sep,
+                double *out)
 {
     const char *p = ls;
     size_t k = 0;
@@ -234,7 +221,7 @@ static int parse_row(const parse_ctx *c, size_t lineno, const char *ls, const ch
             p++; /* the separator */
     }
     if (k != c->expect || p != le) {
-        size_t found = count_fields(ls, le, sep);
+        size_t found = cli_csv_fields(ls, le, sep);
         size_t col = found > c->expect ? c->expect + 1 : found + 1;
         cli_error_at(c->name, lineno, col, "expected %zu field%s (as on line %zu%s), found %zu",
                      c->expect, c->expect == 1 ? "" : "s", c->expect_line,
@@ -328,128 +315,49 @@ static size_t count_lines(const char *buf, size_t len)
     return k;
 }
 
-/* Header decision (when `decide`): a first line none of whose fields is a
- * number. Without `decide` the line is taken as the header. */
-static int read_header(cli_table *t, const char *ls, const char *le, char sep, size_t lineno,
-                       int decide, int *is_header)
+int cli_csv_content(const char *ls, const char *le)
 {
+    while (ls < le && (*ls == ' ' || *ls == '\t'))
+        ls++;
+    return ls < le && *ls != '#';
+}
+
+int cli_csv_header(const char *ls, const char *le, char sep, int decide, char ***names_out,
+                   size_t *n_out)
+{
+    *names_out = NULL;
     size_t n = split_fields(ls, le, sep, NULL, 0);
     span *f = malloc((n ? n : 1) * sizeof *f);
     if (!f)
         return CLI_INTERNAL;
     split_fields(ls, le, sep, f, n);
-    *is_header = 1;
     for (size_t i = 0; decide && i < n; i++)
-        if (is_number(&f[i]))
-            *is_header = 0;
-    if (*is_header) {
-        t->names = calloc(n ? n : 1, sizeof *t->names);
-        if (!t->names) {
+        if (is_number(&f[i])) {
+            free(f);
+            return CLI_OK;
+        }
+    char **names = calloc(n ? n : 1, sizeof *names);
+    if (!names) {
+        free(f);
+        return CLI_INTERNAL;
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!(names[i] = copy_name(&f[i]))) {
+            for (size_t k = 0; k < i; k++)
+                free(names[k]);
+            free(names);
             free(f);
             return CLI_INTERNAL;
         }
-        for (size_t i = 0; i < n; i++)
-            if (!(t->names[i] = copy_name(&f[i]))) {
-                free(f);
-                return CLI_INTERNAL;
-            }
-        t->cols = n;
-        t->header_line = lineno;
-    }
     free(f);
+    *names_out = names;
+    *n_out = n;
     return CLI_OK;
-}
-
-int cli_table_read(const char *path, cli_table *t)
-{
-    memset(t, 0, sizeof *t);
-    t->name = is_stdin(path) ? "<stdin>" : path;
-    char *buf;
-    size_t len;
-    int rc = slurp(path, &buf, &len);
-    if (rc != CLI_OK)
-        return rc;
-    t->lines = count_lines(buf, len) - (len > 0 && buf[len - 1] == '\n');
-
-    cursor c = {skip_bom(buf, len), buf + len, 1};
-    const char *ls, *le;
-    size_t lineno;
-    parse_ctx pc = {t->name, 0, 0, 0};
-    if (!next_line(&c, &ls, &le, &lineno))
-        goto done; /* no data: the caller says what it needed */
-
-    int is_header;
-    if ((rc = read_header(t, ls, le, detect_sep(ls, le), lineno, 1, &is_header)) != CLI_OK)
-        goto nomem;
-    if (is_header) {
-        const char *hs = ls, *he = le;
-        size_t hline = lineno;
-        if (!next_line(&c, &ls, &le, &lineno))
-            goto done;
-        /* The data's separator rules; split the header again with it. */
-        char sep = detect_sep(ls, le);
-        for (size_t i = 0; i < t->cols; i++)
-            free(t->names[i]);
-        free(t->names);
-        t->names = NULL;
-        if ((rc = read_header(t, hs, he, sep, hline, 0, &is_header)) != CLI_OK)
-            goto nomem;
-        pc.expect = t->cols;
-        pc.expect_line = hline;
-        pc.expect_header = 1;
-    }
-    char sep = detect_sep(ls, le);
-    if (!is_header) {
-        pc.expect = count_fields(ls, le, sep);
-        pc.expect_line = lineno;
-        t->cols = pc.expect;
-    }
-    if (t->cols == 0) {
-        cli_error_at(t->name, lineno, 1, "empty field");
-        rc = CLI_INPUT;
-        goto fail;
-    }
-    size_t cap = t->lines;
-    if (cap > SIZE_MAX / sizeof(double) / t->cols)
-        goto nomem;
-    t->v = malloc(cap * t->cols * sizeof(double));
-    t->line = malloc(cap * sizeof(size_t));
-    if (!t->v || !t->line)
-        goto nomem;
-    do {
-        if ((rc = parse_row(&pc, lineno, ls, le, sep, t->v + t->rows * t->cols)) != CLI_OK)
-            goto fail;
-        t->line[t->rows++] = lineno;
-    } while (next_line(&c, &ls, &le, &lineno));
-done:
-    free(buf);
-    return CLI_OK;
-nomem:
-    cli_error("out of memory reading '%s'", t->name);
-    rc = CLI_INTERNAL;
-fail:
-    free(buf);
-    cli_table_free(t);
-    return rc;
-}
-
-void cli_table_free(cli_table *t)
-{
-    if (t->names)
-        for (size_t i = 0; i < t->cols; i++)
-            free(t->names[i]);
-    free(t->names);
-    free(t->v);
-    free(t->line);
-    t->names = NULL;
-    t->v = NULL;
-    t->line = NULL;
-    t->rows = 0;
 }
 
 int cli_values_read(const char *path, const char **name, double **v, size_t **line, size_t *n)
 {
-    *name = is_stdin(path) ? "<stdin>" : path;
+    *name = cli_is_stdio(path) ? "<stdin>" : path;
     *v = NULL;
     *line = NULL;
     *n = 0;
@@ -468,14 +376,14 @@ int cli_values_read(const char *path, const char **name, double **v, size_t **li
         cli_error("out of memory reading '%s'", *name);
         return CLI_INTERNAL;
     }
-    parse_ctx pc = {*name, 1, 0, 0};
+    cli_csv_ctx pc = {*name, 1, 0, 0};
     cursor c = {skip_bom(buf, len), buf + len, 1};
     const char *ls, *le;
     size_t lineno, k = 0;
     while (next_line(&c, &ls, &le, &lineno)) {
         if (!pc.expect_line)
             pc.expect_line = lineno;
-        if ((rc = parse_row(&pc, lineno, ls, le, WS, vals + k)) != CLI_OK) {
+        if ((rc = cli_csv_row(&pc, lineno, ls, le, WS, vals + k)) != CLI_OK) {
             free(vals);
             free(lines);
             free(buf);

@@ -1,7 +1,8 @@
 /*
- * From a parsed table to the library's arrays (functional: x and y split,
+ * From a table to the library's arrays (functional: x and y split,
  * parametric: the table itself), column names, and a failed fit's status
- * and report turned back into a diagnostic at the input's line and field.
+ * and report turned back into a diagnostic at the input's line and field
+ * (or record and column).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,15 +19,20 @@ static char *dup_str(const char *s)
     return d;
 }
 
-/* Column names: the header's where it has one (and it is not empty), else
- * x, y (or y1..ym) for functional data and u, x, y, z (or x1..xd). */
-static int make_names(const cli_opts *o, cli_data *dt)
+void cli_names_free(char **names, size_t n)
 {
-    size_t dim = dt->dim;
-    dt->names = calloc(dim + 1, sizeof *dt->names);
-    if (!dt->names)
-        return CLI_INTERNAL;
-    const cli_table *t = &dt->t;
+    if (!names)
+        return;
+    for (size_t i = 0; i < n; i++)
+        free(names[i]);
+    free(names);
+}
+
+char **cli_column_names(const cli_opts *o, char *const *header, size_t dim)
+{
+    char **names = calloc(dim + 1, sizeof *names);
+    if (!names)
+        return NULL;
     for (size_t c = 0; c <= dim; c++) {
         char def[32];
         if (c == 0)
@@ -41,40 +47,48 @@ static int make_names(const cli_opts *o, cli_data *dt)
             snprintf(def, sizeof def, "x%zu", c);
         /* Functional: header field c names column c; parametric: field c-1. */
         const char *h = NULL;
-        if (t->names && (o->functional || c > 0))
-            h = t->names[o->functional ? c : c - 1];
-        if (!(dt->names[c] = dup_str(h && *h ? h : def)))
-            return CLI_INTERNAL;
+        if (header && (o->functional || c > 0))
+            h = header[o->functional ? c : c - 1];
+        if (!(names[c] = dup_str(h && *h ? h : def))) {
+            cli_names_free(names, c);
+            return NULL;
+        }
     }
-    return CLI_OK;
+    return names;
 }
 
-int cli_data_load(const cli_opts *o, cli_data *dt)
+int cli_data_load(const cli_opts *o, cli_data *dt, cli_progress *prog)
 {
     memset(dt, 0, sizeof *dt);
-    int rc = cli_table_read(o->input, &dt->t);
+    int rc = cli_table_read(o, o->input, &dt->t, prog);
     if (rc != CLI_OK)
         return rc;
     cli_table *t = &dt->t;
     rc = CLI_INPUT;
     if (t->rows == 0) {
-        if (t->header_line)
+        if (t->binary)
+            cli_error("%s: no data: the input is empty", t->name);
+        else if (t->header_line)
             cli_error_at(t->name, t->header_line + 1, 1, "no data rows after the header");
         else
             cli_error_at(t->name, 1, 1, "no data: the input is empty");
         goto fail;
     }
-    size_t last = t->line[t->rows - 1];
     if (o->functional && t->cols < 2) {
-        cli_error_at(t->name, t->line[0], 2,
-                     "functional data need an x column and at least one y column, found 1 "
-                     "field");
+        if (t->binary)
+            cli_error("%s: functional data need an x column and at least one y column, found 1 "
+                      "column",
+                      t->name);
+        else
+            cli_error_at(t->name, t->line[0], 2,
+                         "functional data need an x column and at least one y column, found 1 "
+                         "field");
         goto fail;
     }
     size_t need = o->functional && o->closed ? 3 : 2;
     if (t->rows < need) {
-        cli_error_at(t->name, last, 1, "too few points: %zu (at least %zu needed%s)", t->rows, need,
-                     need == 3 ? " for --closed functional data" : "");
+        cli_table_error(t, t->rows - 1, CLI_NO_COL, "too few points: %zu (at least %zu needed%s)",
+                        t->rows, need, need == 3 ? " for --closed functional data" : "");
         goto fail;
     }
     dt->n = t->rows;
@@ -89,14 +103,19 @@ int cli_data_load(const cli_opts *o, cli_data *dt)
             dt->x[i] = t->v[i * w];
             memcpy(dt->y + i * m, t->v + i * w + 1, m * sizeof(double));
         }
-        free(t->v);
+        cli_values_free(t->v, t->map, t->map_len);
         t->v = NULL;
+        t->map = NULL;
     } else {
+        /* The points are the table's values: no copy. */
         dt->dim = t->cols;
         dt->y = t->v;
+        dt->map = t->map;
+        dt->map_len = t->map_len;
         t->v = NULL;
+        t->map = NULL;
     }
-    if (make_names(o, dt) != CLI_OK)
+    if (!(dt->names = cli_column_names(o, t->names, dt->dim)))
         goto nomem;
     return CLI_OK;
 nomem:
@@ -109,12 +128,9 @@ fail:
 
 void cli_data_free(cli_data *dt)
 {
-    if (dt->names)
-        for (size_t c = 0; c <= dt->dim; c++)
-            free(dt->names[c]);
-    free(dt->names);
+    cli_names_free(dt->names, dt->dim + 1);
     free(dt->x);
-    free(dt->y);
+    cli_values_free(dt->y, dt->map, dt->map_len);
     cli_table_free(&dt->t);
     memset(dt, 0, sizeof *dt);
 }
@@ -124,23 +140,22 @@ int cli_fit_failed(const cli_opts *o, const cli_data *dt, l1s_status st, const l
     const cli_table *t = &dt->t;
     size_t n = dt->n, m = dt->dim;
     size_t i = rep->index < n ? rep->index : n - 1;
-    size_t line = t->line[i];
-    size_t first = o->functional ? 2 : 1; /* field of the first value column */
-    char a[32], b[32];
+    size_t first = o->functional ? 1 : 0; /* column of the first value */
+    char a[32], b[32], w[48];
     switch (st) {
     case L1S_ERR_NOT_INCREASING:
         if (o->functional && i > 0) {
-            cli_error_at(t->name, line, 1, "x is not increasing: %s after %s on line %zu",
-                         cli_num(dt->x[i], a), cli_num(dt->x[i - 1], b), t->line[i - 1]);
+            cli_table_error(t, i, 0, "x is not increasing: %s after %s %s", cli_num(dt->x[i], a),
+                            cli_num(dt->x[i - 1], b), cli_table_where(t, i - 1, w));
             return CLI_INPUT;
         }
         break;
     case L1S_ERR_DUPLICATE:
         if (i > 0) {
-            cli_error_at(t->name, line, 1,
-                         "duplicate point: equal to the previous point on line %zu (use "
-                         "--drop-duplicates to drop it)",
-                         t->line[i - 1]);
+            cli_table_error(t, i, CLI_NO_COL,
+                            "duplicate point: equal to the previous point %s (use "
+                            "--drop-duplicates to drop it)",
+                            cli_table_where(t, i - 1, w));
             return CLI_INPUT;
         }
         break;
@@ -150,21 +165,32 @@ int cli_fit_failed(const cli_opts *o, const cli_data *dt, l1s_status st, const l
         if (c >= m || yl[c] == dt->y[c])
             for (c = 0; c + 1 < m && yl[c] == dt->y[c]; c++)
                 ;
-        cli_error_at(t->name, t->line[n - 1], first + c,
-                     "--closed: the last row must repeat the first (line %zu): %s = %s here, %s "
-                     "there",
-                     t->line[0], dt->names[c + 1], cli_num(yl[c], a), cli_num(dt->y[c], b));
+        cli_table_error(t, n - 1, first + c,
+                        "--closed: the last row must repeat the first (%s): %s = %s here, %s "
+                        "there",
+                        cli_table_where(t, 0, w) + 3 /* past "on " or "at " */, dt->names[c + 1],
+                        cli_num(yl[c], a), cli_num(dt->y[c], b));
         return CLI_INPUT;
     }
     case L1S_ERR_TOO_FEW:
-        cli_error_at(t->name, t->line[n - 1], 1,
-                     "too few distinct points: %zu (a curve needs at least 2%s)", rep->index,
-                     o->drop_duplicates ? " after dropping duplicates" : "");
+        cli_table_error(t, n - 1, CLI_NO_COL,
+                        "too few distinct points: %zu (a curve needs at least 2%s)", rep->index,
+                        o->drop_duplicates ? " after dropping duplicates" : "");
         return CLI_INPUT;
     case L1S_ERR_NOT_FINITE:
-        cli_error_at(t->name, line, rep->column < m ? first + rep->column : 1,
-                     "not a finite number");
+        cli_table_error(t, i, rep->column < m ? first + rep->column : CLI_NO_COL,
+                        "not a finite number");
         return CLI_INPUT;
+    case L1S_ERR_UNSUPPORTED:
+        cli_error("%s: --method %s is not available: this l1spline was built without GLPK",
+                  o->command, cli_method_name(o->method));
+        return CLI_INTERNAL;
+    case L1S_ERR_SOLVER:
+        cli_error("%s: --method %s: the LP solver did not reach an optimum (GLPK status %d after "
+                  "%ld iterations)",
+                  o->command, cli_method_name(o->method), rep->solver_status,
+                  rep->solver_iterations);
+        return CLI_INTERNAL;
     case L1S_ERR_NOMEM:
     case L1S_ERR_THREAD:
     case L1S_ERR_OVERFLOW:
@@ -179,38 +205,52 @@ int cli_fit_failed(const cli_opts *o, const cli_data *dt, l1s_status st, const l
         cli_error("fit failed: %s", l1s_status_message(st));
         return CLI_INTERNAL;
     }
-    cli_error_at(t->name, line, 1, "fit failed: %s", l1s_status_message(st));
+    cli_table_error(t, i, CLI_NO_COL, "fit failed: %s", l1s_status_message(st));
     return CLI_INPUT;
 }
 
-int cli_data_header(cli_out *out, const cli_data *dt, int derivs, int curvature)
+char **cli_output_names(const cli_data *dt, int derivs, int curvature, size_t *count)
 {
-    size_t dim = dt->dim, total = 1 + ((size_t)derivs + 1) * dim + 1;
+    size_t dim = dt->dim, total = 1 + ((size_t)derivs + 1) * dim + (curvature ? 1 : 0);
     char **names = calloc(total, sizeof *names);
-    int rc = CLI_OK;
-    size_t k = 0;
     if (!names)
-        goto nomem;
-    names[k++] = dt->names[0];
-    for (size_t c = 0; c < dim; c++)
-        names[k++] = dt->names[c + 1];
+        return NULL;
+    size_t k = 0;
+    for (size_t c = 0; c <= dim; c++)
+        if (!(names[k++] = dup_str(dt->names[c])))
+            goto fail;
     for (int j = 1; j <= derivs; j++)
         for (size_t c = 0; c < dim; c++) {
             size_t len = strlen(dt->names[c + 1]) + 16;
             if (!(names[k] = malloc(len)))
-                goto nomem;
+                goto fail;
             snprintf(names[k++], len, "d%d_%s", j, dt->names[c + 1]);
         }
-    if (curvature)
-        names[k++] = "curvature";
-    cli_out_header(out, k, (const char *const *)names);
-    goto done;
-nomem:
-    cli_error("out of memory");
-    rc = CLI_INTERNAL;
-done:
-    for (size_t i = 1 + dim; names && i < k && i < 1 + ((size_t)derivs + 1) * dim; i++)
-        free(names[i]);
-    free(names);
-    return rc;
+    if (curvature && !(names[k++] = dup_str("curvature")))
+        goto fail;
+    *count = total;
+    return names;
+fail:
+    cli_names_free(names, total);
+    return NULL;
+}
+
+int cli_fit_curve(const cli_opts *o, cli_data *dt, l1s_curve **curve, l1s_report *rep,
+                  cli_progress *prog)
+{
+    l1s_options lib;
+    cli_lib_options(o, &lib);
+    char what[96];
+    snprintf(what, sizeof what, "fitting %zu points", dt->n);
+    cli_progress_begin(prog, what, 0, CLI_UNIT_POINTS);
+    l1s_status st = o->functional
+                        ? l1s_curve_fit_functional(curve, dt->n, dt->dim, dt->x, dt->y, &lib, rep)
+                        : l1s_curve_fit(curve, dt->n, dt->dim, dt->y, NULL, &lib, rep);
+    cli_progress_add(prog, (double)dt->n);
+    cli_progress_end(prog);
+    if (st != L1S_OK)
+        return cli_fit_failed(o, dt, st, rep);
+    if (o->drop_duplicates && !o->quiet)
+        cli_error("dropped %zu duplicate point%s", rep->dropped, rep->dropped == 1 ? "" : "s");
+    return CLI_OK;
 }

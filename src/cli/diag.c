@@ -2,6 +2,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "cli.h"
@@ -43,6 +44,19 @@ void cli_error_at(const char *file, size_t line, size_t col, const char *fmt, ..
     va_end(ap);
 }
 
+void cli_error_rec(const char *file, size_t record, size_t col, const char *fmt, ...)
+{
+    char prefix[512];
+    if (col == CLI_NO_COL)
+        snprintf(prefix, sizeof prefix, "%s: record %zu: ", file, record);
+    else
+        snprintf(prefix, sizeof prefix, "%s: record %zu, column %zu: ", file, record, col);
+    va_list ap;
+    va_start(ap, fmt);
+    emit(prefix, fmt, ap);
+    va_end(ap);
+}
+
 const char *cli_num(double v, char buf[32])
 {
     for (int p = 15; p <= 17; p++) {
@@ -71,4 +85,49 @@ double cli_now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int cli_is_stdio(const char *path)
+{
+    return !path || strcmp(path, "-") == 0;
+}
+
+const char *cli_format_name(cli_format f)
+{
+    switch (f) {
+    case CLI_FMT_CSV:
+        return "csv";
+    case CLI_FMT_NPY:
+        return "npy";
+    case CLI_FMT_RAW:
+        return "raw";
+    case CLI_FMT_SVG:
+        return "svg";
+    default:
+        return "auto";
+    }
+}
+
+cli_format cli_format_of_path(const char *path)
+{
+    static const struct {
+        const char *ext;
+        cli_format f;
+    } exts[] = {{".csv", CLI_FMT_CSV}, {".txt", CLI_FMT_CSV}, {".tsv", CLI_FMT_CSV},
+                {".npy", CLI_FMT_NPY}, {".raw", CLI_FMT_RAW}, {".f64", CLI_FMT_RAW},
+                {".bin", CLI_FMT_RAW}, {".svg", CLI_FMT_SVG}};
+    if (cli_is_stdio(path))
+        return CLI_FMT_AUTO;
+    const char *slash = strrchr(path, '/'), *base = slash ? slash + 1 : path;
+    const char *dot = strrchr(base, '.');
+    if (!dot)
+        return CLI_FMT_AUTO;
+    for (size_t i = 0; i < sizeof exts / sizeof exts[0]; i++) {
+        const char *a = dot, *b = exts[i].ext;
+        while (*a && *b && (*a | 0x20) == *b)
+            a++, b++;
+        if (!*a && !*b)
+            return exts[i].f;
+    }
+    return CLI_FMT_AUTO;
 }

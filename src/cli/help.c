@@ -11,21 +11,27 @@ void cli_help_main(void)
           "no overshoot at steps, exact on flat and linear parts.\n"
           "\n"
           "Commands:\n"
-          "  fit      derivatives D^1..D^K at every input point (CSV out)\n"
+          "  fit      derivatives D^1..D^K at every input point (streams from pipes)\n"
           "  sample   evaluate the spline: uniform samples, a step, or given parameters\n"
-          "  demo     fit a built-in 1,000,000-point signal and print shape checks\n"
-          "  info     library version and engines\n"
+          "  plot     an SVG picture: data, spline, curvature comb, cubic spline\n"
+          "  demo     fit a built-in 1,000,000-point 3D scan of a machined part\n"
+          "  info     versions, the machine's topology, engines, methods, formats\n"
           "\n"
           "Options:\n"
           "  -h, --help     this help; 'l1spline COMMAND --help' for a command's\n"
           "  --version      program and library versions\n"
           "\n"
-          "Input: CSV, one row per point (optional header row; comma, semicolon, tab\n"
-          "or blank separated). Errors: one line 'l1spline: FILE:LINE:COL: message';\n"
+          "Formats: CSV (optional header row; comma, semicolon, tab or blank separated),\n"
+          "NumPy .npy (float64 or float32, C order, 1-D or 2-D; written as float64) and\n"
+          "raw little-endian float64 (--dim D values per record), chosen by the file's\n"
+          "extension (.csv .npy .raw/.f64/.bin) or --input-format / --output-format;\n"
+          "'-' is standard input or output. Errors: one line 'l1spline: FILE:LINE:COL:\n"
+          "message' (binary input: 'FILE: record R, column C: message', from 0);\n"
           "exit status 0 ok, 1 internal failure, 2 bad input or usage.\n"
           "\n"
-          "Example:\n"
-          "  l1spline fit --functional --order 2 -o derivs.csv data.csv\n",
+          "Examples:\n"
+          "  l1spline fit --functional --order 2 -o derivs.csv data.csv\n"
+          "  l1spline plot --order 2 --curvature --compare cubic -o path.svg path.npy\n",
           stdout);
 }
 
@@ -33,28 +39,47 @@ void cli_help_main(void)
     "  --functional       rows are x, y1..ym (x strictly increasing); default:\n"                  \
     "                     parametric, columns are coordinates (chordal parameter u)\n"             \
     "  --order K          derivative order, 1 to 16 (default 1): a C^K spline\n"                   \
+    "  --method M         local (default), global (Lavery's L1 C^1 cubic, order 1),\n"             \
+    "                     global-c2 or global-two-step (L1 C^2 quintic, order 2):\n"               \
+    "                     the global methods solve linear programs (GLPK), slowly\n"               \
     "  --closed           closed curve / periodic data (functional: the last row\n"                \
     "                     must repeat the first, one period on)\n"                                 \
     "  --frame local|axes parametric window frame (default local: rotation invariant)\n"           \
     "  --drop-duplicates  parametric: drop repeated consecutive points (note on stderr)\n"         \
     "  --threads N        worker threads (default: physical cores or OMP_NUM_THREADS)\n"           \
     "  --engine E         auto, serial, batch or pipeline (same results, to the bit)\n"            \
-    "  -o, --output OUT   write OUT atomically (default: standard output)\n"                       \
-    "  -q, --quiet        no notes on standard error\n"
+    "  --pin              pipeline engine: pin its workers to distinct cores\n"                    \
+    "  --input-format F   csv, npy or raw (default: by INPUT's extension; standard\n"              \
+    "                     input: .npy by its magic, raw with --dim, else CSV)\n"                   \
+    "  --dim D            raw input: D float64 values per record (the columns)\n"                  \
+    "  -q, --quiet        no notes and no progress on standard error\n"                            \
+    "  --progress         progress on standard error even when it is not a terminal\n"
 
 void cli_help_fit(void)
 {
     fputs("Usage: l1spline fit [OPTIONS] [INPUT | -]\n"
           "\n"
-          "Fits the local L1 spline and writes, per input point, a CSV row: the\n"
-          "parameter (x, or chordal u), then for j = 0..K the columns of D^j (j = 0:\n"
-          "the point itself). Numbers have 17 significant digits, so they read back\n"
-          "exactly. INPUT '-' or none: standard input.\n"
+          "Fits the local L1 spline and writes, per input point, a row: the parameter\n"
+          "(x, or chordal u), then for j = 0..K the columns of D^j (j = 0: the point\n"
+          "itself). CSV numbers have 17 significant digits, so they read back exactly;\n"
+          ".npy and raw output are the bits themselves. INPUT '-' or none: standard input.\n"
           "\n"
-          "Options:\n" FIT_OPTIONS "\n"
+          "Streaming: an open parametric local fit read from a pipe (not a regular\n"
+          "file) with --engine auto or pipeline goes through the library's stream:\n"
+          "rows are parsed as they arrive and each point is written as soon as it is\n"
+          "final (2K points later), in bounded memory, with the batch fit's bits.\n"
+          "Files, --functional, --closed and the global methods are fitted in batch.\n"
+          "\n"
+          "Options:\n" FIT_OPTIONS
+          "  -o, --output OUT   write OUT atomically (default: standard output)\n"
+          "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
+          "  --stream           stream whatever the input (open parametric, local only)\n"
+          "  --no-stream        read the whole input first, whatever it is\n"
+          "\n"
           "Examples:\n"
           "  l1spline fit --functional --order 2 data.csv > derivs.csv\n"
-          "  l1spline fit --closed --drop-duplicates -o d.csv outline.csv\n",
+          "  l1spline fit --order 2 -o derivs.npy scan.npy\n"
+          "  generate | l1spline fit --dim 3 - | consume        (raw float64 in, CSV out)\n",
           stdout);
 }
 
@@ -64,8 +89,8 @@ void cli_help_sample(void)
           "                       [--by param|arclength] [--derivs J] [--curvature]\n"
           "                       [-o OUT] [INPUT | -]\n"
           "\n"
-          "Builds the spline and writes CSV rows: the parameter, the position, the\n"
-          "derivatives 1..J and, with --curvature, the curvature.\n"
+          "Builds the spline and writes rows: the parameter, the position, the\n"
+          "derivatives 1..J and, with --curvature, the curvature (CSV, .npy or raw).\n"
           "\n"
           "Sampling:\n"
           "  --count M          M samples from start to end (closed curves: end excluded)\n"
@@ -75,6 +100,8 @@ void cli_help_sample(void)
           "  --by param|arclength  uniform in the parameter (default) or in arc length\n"
           "  --derivs J         derivatives 1..J as well (J <= 2K+1; default 0)\n"
           "  --curvature        a curvature column (functional: of the graph (x, y(x)))\n"
+          "  -o, --output OUT   write OUT atomically (default: standard output)\n"
+          "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
           "\n"
           "Fit options:\n" FIT_OPTIONS "\n"
           "Example:\n"
@@ -82,18 +109,61 @@ void cli_help_sample(void)
           stdout);
 }
 
+void cli_help_plot(void)
+{
+    fputs("Usage: l1spline plot [FIT OPTIONS] [--curvature] [--compare cubic|global]\n"
+          "                     [--plane xy|xz|yz] [--zoom X0,X1,Y0,Y1] [--title T]\n"
+          "                     [-o OUT.svg] [INPUT | -]\n"
+          "\n"
+          "Fits the spline and draws a self-contained SVG: the data points, the curve,\n"
+          "axes, a legend and a title stating the order and the point count. Large\n"
+          "inputs are drawn from a decimated sampling (at most 4000 vertices a curve\n"
+          "and 2500 data markers), so the file stays small.\n"
+          "\n"
+          "Options:\n"
+          "  --curvature        curvature combs: teeth along the outward normal, of length\n"
+          "                     proportional to the curvature of the curve as drawn\n"
+          "  --compare cubic    also the natural cubic spline through the same points\n"
+          "                     (periodic with --closed), on the same parameters\n"
+          "  --compare global   also the global L1 spline (C^1 for order 1, else C^2);\n"
+          "                     both: --compare cubic,global\n"
+          "  --plane P          parametric curves in 3 or more dimensions: the coordinates\n"
+          "                     drawn, xy (default), xz or yz\n"
+          "  --zoom X0,X1,Y0,Y1 draw only this window (in data units)\n"
+          "  --title T          the title (default: the method, order and point count)\n"
+          "  -o, --output OUT   write OUT atomically (default: standard output)\n"
+          "Functional data draw the first value column against x; curves in the plane\n"
+          "and in space are drawn with equal scales on both axes.\n"
+          "\n"
+          "Fit options:\n" FIT_OPTIONS "\n"
+          "Example:\n"
+          "  l1spline plot --order 2 --curvature --compare cubic -o outline.svg outline.csv\n",
+          stdout);
+}
+
 void cli_help_demo(void)
 {
-    fputs("Usage: l1spline demo [--points N] [--order K] [--threads N] [--engine E]\n"
+    fputs("Usage: l1spline demo [--out DIR] [--points N] [--order K] [--threads N]\n"
+          "                     [--engine E] [--pin] [--quiet | --progress]\n"
           "\n"
-          "Generates a deterministic functional signal (default 1,000,000 points) of\n"
-          "plateaus, steps, ramps and corners, fits it (default K = 2) and prints the\n"
-          "time, the throughput and shape checks computed from the result: the largest\n"
-          "overshoot around steps, and how many interior plateau and ramp points have\n"
-          "exactly the data's derivatives.\n"
+          "Generates a deterministic 3D scan of a machined part (default 1,000,000\n"
+          "points along the outline of a stepped plate: straight edges, circular arcs,\n"
+          "a notch, a chamfer, steps and sharp corners), fits it with the local L1\n"
+          "spline (default order 2: C^2 quintic), samples it, and writes into DIR\n"
+          "(default ./l1spline-demo, created): fit.npy, samples.npy, overview.svg and\n"
+          "corner.svg (a corner, beside the natural cubic spline). Prints the time and\n"
+          "throughput of every stage and shape checks measured on both splines: how\n"
+          "many straight runs stay straight, and the largest deviation at corners.\n"
+          "\n"
+          "Options:\n"
+          "  -o, --out DIR      the output directory (default l1spline-demo)\n"
+          "  --points N         points of the scan (at least 5000; default 1000000)\n"
+          "  --order K          the order (default 2)\n"
+          "  --threads N, --engine E, --pin   as for fit\n"
+          "  -q, --quiet        no progress;  --progress: progress even off a terminal\n"
           "\n"
           "Example:\n"
-          "  l1spline demo --engine pipeline\n",
+          "  l1spline demo --out /tmp/demo\n",
           stdout);
 }
 
@@ -101,7 +171,9 @@ void cli_help_info(void)
 {
     fputs("Usage: l1spline info\n"
           "\n"
-          "Prints the library version and the available engines.\n"
+          "Prints the program and library versions, the machine as hwloc sees it\n"
+          "(packages, cores, caches, the allowed cpuset, the default thread count),\n"
+          "the engines, whether the global methods were built in, and the formats.\n"
           "\n"
           "Example:\n"
           "  l1spline info\n",

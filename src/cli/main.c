@@ -1,8 +1,22 @@
 /* l1spline: command dispatch, --help, --version, info. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "topology.h"
+
+/* Whether the global methods were built in: a three-point fit tells. */
+static const char *global_methods(void)
+{
+    static const double x[] = {0, 1, 2}, y[] = {0, 1, 0};
+    double d[3];
+    l1s_options o;
+    l1s_options_init(&o);
+    o.method = L1S_METHOD_GLOBAL_C1;
+    l1s_status st = l1s_fit_functional(3, 1, x, y, &o, d, NULL);
+    return st == L1S_ERR_UNSUPPORTED ? "not built (no GLPK)" : "GLPK";
+}
 
 int cli_cmd_info(int argc, char **argv)
 {
@@ -15,7 +29,17 @@ int cli_cmd_info(int argc, char **argv)
         return CLI_INPUT;
     }
     printf("l1spline %s (library %s)\n", L1S_VERSION_STRING, l1s_version_string());
-    printf("engines: serial batch pipeline\n");
+    size_t need = l1s_topology_summary(NULL, 0);
+    char *text = malloc(need + 1);
+    if (!text) {
+        cli_error("out of memory");
+        return CLI_INTERNAL;
+    }
+    l1s_topology_summary(text, need + 1);
+    fputs(text, stdout);
+    free(text);
+    printf("methods: local; global, global-c2, global-two-step: %s\n", global_methods());
+    printf("formats: csv, npy (float64/float32 in; float64 out), raw (float64, --dim)\n");
     return CLI_OK;
 }
 
@@ -23,10 +47,8 @@ static const struct command {
     const char *name;
     int (*run)(int argc, char **argv);
 } commands[] = {
-    {"fit", cli_cmd_fit},
-    {"sample", cli_cmd_sample},
-    {"demo", cli_cmd_demo},
-    {"info", cli_cmd_info},
+    {"fit", cli_cmd_fit},   {"sample", cli_cmd_sample}, {"plot", cli_cmd_plot},
+    {"demo", cli_cmd_demo}, {"info", cli_cmd_info},
 };
 
 /* Help and version text goes to stdout: check it really went out. */
@@ -42,7 +64,7 @@ static int finish(int rc)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        cli_error("missing command: fit, sample, demo or info (see 'l1spline --help')");
+        cli_error("missing command: fit, sample, plot, demo or info (see 'l1spline --help')");
         return CLI_INPUT;
     }
     const char *cmd = argv[1];

@@ -19,19 +19,33 @@ enum opt_id {
     OPT_DROP,
     OPT_THREADS,
     OPT_ENGINE,
+    OPT_PIN,
+    OPT_METHOD,
     OPT_OUTPUT,
     OPT_QUIET,
+    OPT_PROGRESS,
+    OPT_IN_FMT,
+    OPT_OUT_FMT,
+    OPT_DIM,
+    OPT_STREAM,
+    OPT_NO_STREAM,
     OPT_COUNT,
     OPT_STEP,
     OPT_AT,
     OPT_BY,
     OPT_DERIVS,
     OPT_CURVATURE,
-    OPT_POINTS
+    OPT_COMPARE,
+    OPT_PLANE,
+    OPT_ZOOM,
+    OPT_TITLE,
+    OPT_POINTS,
+    OPT_OUTDIR
 };
 
-#define ALL (CLI_CMD_FIT | CLI_CMD_SAMPLE | CLI_CMD_DEMO)
-#define CURVE (CLI_CMD_FIT | CLI_CMD_SAMPLE)
+#define ALL (CLI_CMD_FIT | CLI_CMD_SAMPLE | CLI_CMD_DEMO | CLI_CMD_PLOT)
+#define CURVE (CLI_CMD_FIT | CLI_CMD_SAMPLE | CLI_CMD_PLOT)
+#define TABLE (CLI_CMD_FIT | CLI_CMD_SAMPLE)
 
 static const struct optdef {
     const char *name;
@@ -48,16 +62,71 @@ static const struct optdef {
     {"drop-duplicates", 0, 0, CURVE, OPT_DROP},
     {"threads", 0, 1, ALL, OPT_THREADS},
     {"engine", 0, 1, ALL, OPT_ENGINE},
+    {"pin", 0, 0, ALL, OPT_PIN},
+    {"method", 0, 1, CURVE, OPT_METHOD},
     {"output", 'o', 1, CURVE, OPT_OUTPUT},
+    {"out", 'o', 1, CLI_CMD_DEMO, OPT_OUTDIR},
     {"quiet", 'q', 0, ALL, OPT_QUIET},
+    {"progress", 0, 0, ALL, OPT_PROGRESS},
+    {"input-format", 0, 1, CURVE, OPT_IN_FMT},
+    {"output-format", 0, 1, TABLE, OPT_OUT_FMT},
+    {"dim", 0, 1, CURVE, OPT_DIM},
+    {"stream", 0, 0, CLI_CMD_FIT, OPT_STREAM},
+    {"no-stream", 0, 0, CLI_CMD_FIT, OPT_NO_STREAM},
     {"count", 0, 1, CLI_CMD_SAMPLE, OPT_COUNT},
     {"step", 0, 1, CLI_CMD_SAMPLE, OPT_STEP},
     {"at", 0, 1, CLI_CMD_SAMPLE, OPT_AT},
     {"by", 0, 1, CLI_CMD_SAMPLE, OPT_BY},
     {"derivs", 0, 1, CLI_CMD_SAMPLE, OPT_DERIVS},
-    {"curvature", 0, 0, CLI_CMD_SAMPLE, OPT_CURVATURE},
+    {"curvature", 0, 0, CLI_CMD_SAMPLE | CLI_CMD_PLOT, OPT_CURVATURE},
+    {"compare", 0, 1, CLI_CMD_PLOT, OPT_COMPARE},
+    {"plane", 0, 1, CLI_CMD_PLOT, OPT_PLANE},
+    {"zoom", 0, 1, CLI_CMD_PLOT, OPT_ZOOM},
+    {"title", 0, 1, CLI_CMD_PLOT, OPT_TITLE},
     {"points", 0, 1, CLI_CMD_DEMO, OPT_POINTS},
 };
+
+void cli_opts_init(cli_opts *o, const char *command)
+{
+    memset(o, 0, sizeof *o);
+    o->command = command;
+    o->order = strcmp(command, "demo") == 0 ? 2 : 1;
+    o->frame = L1S_FRAME_LOCAL;
+    o->engine = L1S_ENGINE_AUTO;
+    o->method = L1S_METHOD_LOCAL;
+    o->by = L1S_BY_PARAM;
+    o->plane[0] = 0;
+    o->plane[1] = 1;
+    o->points = 1000000;
+    o->outdir = "l1spline-demo";
+}
+
+static const struct {
+    const char *name;
+    l1s_method m;
+} methods[] = {{"local", L1S_METHOD_LOCAL},
+               {"global", L1S_METHOD_GLOBAL_C1},
+               {"global-c2", L1S_METHOD_GLOBAL_C2},
+               {"global-two-step", L1S_METHOD_GLOBAL_TWO_STEP}};
+
+const char *cli_method_name(l1s_method m)
+{
+    for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++)
+        if (methods[i].m == m)
+            return methods[i].name;
+    return "?";
+}
+
+static cli_format parse_format(const char *val)
+{
+    if (strcmp(val, "csv") == 0)
+        return CLI_FMT_CSV;
+    if (strcmp(val, "npy") == 0)
+        return CLI_FMT_NPY;
+    if (strcmp(val, "raw") == 0)
+        return CLI_FMT_RAW;
+    return CLI_FMT_AUTO;
+}
 
 static int unknown(const cli_opts *o, const char *arg)
 {
@@ -107,11 +176,89 @@ static int apply(cli_opts *o, const struct optdef *d, const char *val)
     case OPT_CURVATURE:
         o->curvature = 1;
         return CLI_OK;
+    case OPT_PIN:
+        o->pin = 1;
+        return CLI_OK;
+    case OPT_PROGRESS:
+        o->progress = 1;
+        return CLI_OK;
+    case OPT_STREAM:
+        o->stream = 1;
+        return CLI_OK;
+    case OPT_NO_STREAM:
+        o->stream = -1;
+        return CLI_OK;
+    case OPT_METHOD:
+        for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++)
+            if (strcmp(val, methods[i].name) == 0) {
+                o->method = methods[i].m;
+                return CLI_OK;
+            }
+        return bad_value(d->name, "'local', 'global', 'global-c2' or 'global-two-step'", val);
+    case OPT_IN_FMT:
+    case OPT_OUT_FMT: {
+        cli_format f = parse_format(val);
+        if (f == CLI_FMT_AUTO)
+            return bad_value(d->name, "'csv', 'npy' or 'raw'", val);
+        *(d->id == OPT_IN_FMT ? &o->in_fmt : &o->out_fmt) = f;
+        return CLI_OK;
+    }
+    case OPT_DIM:
+        if (!parse_long(val, 1, 1 << 20, &k))
+            return bad_value(d->name, "a positive integer (values per record)", val);
+        o->dim = (size_t)k;
+        return CLI_OK;
+    case OPT_COMPARE: {
+        /* A comma-separated list, or the option repeated. */
+        const char *p = val;
+        do {
+            size_t len = strcspn(p, ",");
+            if (len == 5 && strncmp(p, "cubic", 5) == 0)
+                o->compare |= CLI_COMPARE_CUBIC;
+            else if (len == 6 && strncmp(p, "global", 6) == 0)
+                o->compare |= CLI_COMPARE_GLOBAL;
+            else
+                return bad_value(d->name, "'cubic', 'global' or 'cubic,global'", val);
+            p += len;
+        } while (*p++ == ',');
+        return CLI_OK;
+    }
+    case OPT_PLANE:
+        if (strlen(val) != 2 || !strchr("xyz", val[0]) || !strchr("xyz", val[1]) ||
+            val[0] >= val[1])
+            return bad_value(d->name, "'xy', 'xz' or 'yz'", val);
+        o->plane[0] = val[0] - 'x';
+        o->plane[1] = val[1] - 'x';
+        o->plane_set = 1;
+        return CLI_OK;
+    case OPT_ZOOM: {
+        char *end;
+        const char *p = val;
+        for (int i = 0; i < 4; i++) {
+            o->zoom[i] = strtod(p, &end);
+            if (end == p || !isfinite(o->zoom[i]) || (i < 3 && *end != ',') || (i == 3 && *end))
+                return bad_value(d->name, "X0,X1,Y0,Y1 (four numbers, X0 < X1, Y0 < Y1)", val);
+            p = end + 1;
+        }
+        if (!(o->zoom[0] < o->zoom[1]) || !(o->zoom[2] < o->zoom[3]))
+            return bad_value(d->name, "X0,X1,Y0,Y1 (four numbers, X0 < X1, Y0 < Y1)", val);
+        o->zoom_set = 1;
+        return CLI_OK;
+    }
+    case OPT_TITLE:
+        o->title = val;
+        return CLI_OK;
+    case OPT_OUTDIR:
+        if (!*val)
+            return bad_value(d->name, "a directory name", val);
+        o->outdir = val;
+        return CLI_OK;
     case OPT_ORDER:
         snprintf(what, sizeof what, "an integer from 1 to %d", L1S_MAX_ORDER);
         if (!parse_long(val, 1, L1S_MAX_ORDER, &k))
             return bad_value(d->name, what, val);
         o->order = (int)k;
+        o->order_set = 1;
         return CLI_OK;
     case OPT_THREADS:
         if (!parse_long(val, 0, 4096, &k))
@@ -184,6 +331,7 @@ static int apply(cli_opts *o, const struct optdef *d, const char *val)
             o->engine = L1S_ENGINE_PIPELINE;
         else
             return bad_value(d->name, "'auto', 'serial', 'batch' or 'pipeline'", val);
+        o->engine_set = 1;
         return CLI_OK;
     }
     return CLI_OK;
@@ -230,6 +378,29 @@ static int check(int cmd, cli_opts *o)
     if (o->functional && o->drop_duplicates) {
         cli_error("%s: --drop-duplicates applies to parametric curves, not with --functional",
                   o->command);
+        return CLI_INPUT;
+    }
+    if (o->method != L1S_METHOD_LOCAL) {
+        int need = o->method == L1S_METHOD_GLOBAL_C1 ? 1 : 2;
+        if (o->order_set && o->order != need) {
+            cli_error("%s: --method %s computes a C%d spline: --order must be %d (or left out), "
+                      "got %d",
+                      o->command, cli_method_name(o->method), need, need, o->order);
+            return CLI_INPUT;
+        }
+        o->order = need;
+        if (o->stream > 0) {
+            cli_error("fit: --stream works with --method local only");
+            return CLI_INPUT;
+        }
+    }
+    if (o->stream > 0 && (o->functional || o->closed)) {
+        cli_error("fit: --stream fits open parametric curves only (not %s)",
+                  o->functional ? "--functional" : "--closed");
+        return CLI_INPUT;
+    }
+    if (cmd == CLI_CMD_PLOT && o->plane_set && o->functional) {
+        cli_error("plot: --plane applies to parametric curves, not with --functional");
         return CLI_INPUT;
     }
     if (cmd != CLI_CMD_SAMPLE)
@@ -316,6 +487,8 @@ void cli_lib_options(const cli_opts *o, l1s_options *lib)
     lib->drop_duplicates = o->drop_duplicates;
     lib->engine = o->engine;
     lib->threads = o->threads;
+    lib->pin = o->pin;
+    lib->method = o->method;
 }
 
 int cli_threads(const cli_opts *o)

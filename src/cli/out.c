@@ -10,6 +10,8 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -97,9 +99,75 @@ static void put(cli_out *o, const char *s, size_t n)
     o->len += n;
 }
 
+void cli_out_write(cli_out *o, const void *p, size_t n)
+{
+    put(o, p, n);
+}
+
 void cli_out_str(cli_out *o, const char *s)
 {
     put(o, s, strlen(s));
+}
+
+void cli_out_printf(cli_out *o, const char *fmt, ...)
+{
+    char line[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    if (k < 0)
+        return;
+    if ((size_t)k < sizeof line) {
+        put(o, line, (size_t)k);
+        return;
+    }
+    char *big = malloc((size_t)k + 1);
+    if (!big) {
+        o->err = ENOMEM;
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(big, (size_t)k + 1, fmt, ap);
+    va_end(ap);
+    put(o, big, (size_t)k);
+    free(big);
+}
+
+void cli_out_flush(cli_out *o)
+{
+    flush(o);
+}
+
+int cli_out_seekable(const cli_out *o)
+{
+    return o->tmp != NULL && !o->direct;
+}
+
+int cli_out_failed(const cli_out *o)
+{
+    return o->err != 0;
+}
+
+int cli_out_patch(cli_out *o, uint64_t off, const void *p, size_t n)
+{
+    flush(o);
+    if (o->err)
+        return CLI_INTERNAL;
+    const char *s = p;
+    while (n > 0) {
+        ssize_t k = pwrite(o->fd, s, n, (off_t)off);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k < 0) {
+            o->err = errno;
+            return CLI_INTERNAL;
+        }
+        s += k;
+        off += (uint64_t)k;
+        n -= (size_t)k;
+    }
+    return CLI_OK;
 }
 
 static void free_out(cli_out *o)
@@ -295,7 +363,7 @@ static void *format_block(void *arg)
 }
 
 int cli_out_rows(cli_out *o, size_t nrows, size_t ncols, cli_row_fn fn, const void *ctx,
-                 int threads)
+                 int threads, cli_progress *prog)
 {
     if (nrows == 0 || ncols == 0)
         return CLI_OK;
@@ -338,8 +406,10 @@ int cli_out_rows(cli_out *o, size_t nrows, size_t ncols, cli_row_fn fn, const vo
                 format_block(&b[i]);
             started[i] = 0;
         }
-        for (size_t i = 0; i < here; i++)
+        for (size_t i = 0; i < here; i++) {
             raw_write(o, b[i].text, b[i].len);
+            cli_progress_add(prog, (double)(b[i].hi - b[i].lo));
+        }
     }
     goto done;
 nomem:
