@@ -155,15 +155,11 @@ static l1s_status fit_and_build(l1s_curve **out, int functional, size_t n, size_
     if (!out)
         return L1S_ERR_NULL;
     *out = NULL;
-    size_t knots = 0;
-    double *u = NULL, *derivs = NULL, period_end = 0.0;
-    l1s_status st = l1s_fit_hermite(functional, n, d, values, params, options, report, &knots, &u,
-                                    &derivs, &period_end);
+    l1s_hermite_data h;
+    l1s_status st = l1s_fit_hermite(functional, n, d, values, params, options, report, &h);
     if (st != L1S_OK)
         return st;
-    int order = options ? options->order : 1;
-    int closed = options ? options->closed != 0 : 0;
-    return build(out, knots, d, order, closed, u, period_end, derivs);
+    return build(out, h.knots, d, h.order, h.closed, h.u, h.period_end, h.derivs);
 }
 
 l1s_status l1s_curve_fit(l1s_curve **out, size_t n, size_t d, const double *points, const double *u,

@@ -142,6 +142,17 @@ static l1s_status prepare_functional(size_t n, size_t m, const double *x, const 
     return L1S_OK;
 }
 
+/* A chordal step: a chord can overflow, or be lost next to a large u (the
+ * same checks as the stream makes, so both paths agree). */
+static l1s_status check_step(double u0, double u1, size_t index, l1s_report *r)
+{
+    if (!isfinite(u1))
+        return fail(r, L1S_ERR_NOT_FINITE, index, 0);
+    if (!(u1 > u0))
+        return fail(r, L1S_ERR_NOT_INCREASING, index, 0);
+    return L1S_OK;
+}
+
 /* u_buf: n doubles for the chordal parameters, or NULL to allocate. */
 static l1s_status prepare_curve(size_t n, size_t d, const double *points, const double *u,
                                 const l1s_options *options, l1s_report *r, double *u_buf,
@@ -164,36 +175,35 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
                     return fail(r, L1S_ERR_DUPLICATE, i, 0);
                 dups++;
             }
-        if (dups) {
-            double *cp = malloc((n - dups) * d * sizeof(double));
-            if (!cp)
-                return fail(r, L1S_ERR_NOMEM, 0, 0);
-            m = 0;
-            for (size_t i = 0; i < n; i++)
-                if (i == 0 || !rows_equal(points + i * d, points + (i - 1) * d, d))
-                    memcpy(cp + (m++) * d, points + i * d, d * sizeof(double));
-            p->owned_pts = cp;
-            pts = cp;
-            if (r)
-                r->dropped = dups;
-        }
+        m = n - dups;
         if (m < 2)
             return fail(r, L1S_ERR_TOO_FEW, m, 0);
-        if (!u_buf) {
-            if (!(p->owned_u = malloc(m * sizeof(double))))
-                return fail(r, L1S_ERR_NOMEM, 0, 0);
-            u_buf = p->owned_u;
+        double *cp = NULL;
+        if (dups && !(cp = p->owned_pts = malloc(m * d * sizeof(double))))
+            return fail(r, L1S_ERR_NOMEM, 0, 0);
+        if (!u_buf && !(u_buf = p->owned_u = malloc(m * sizeof(double))))
+            return fail(r, L1S_ERR_NOMEM, 0, 0);
+        if (r)
+            r->dropped = dups;
+        /* Parameters over the kept points; errors name the input row. */
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++) {
+            const double *pi = points + i * d;
+            if (i > 0 && rows_equal(pi, pi - d, d))
+                continue;
+            if (cp)
+                memcpy(cp + k * d, pi, d * sizeof(double));
+            if (k == 0) {
+                u_buf[0] = 0;
+            } else {
+                const double *prev = cp ? cp + (k - 1) * d : pi - d;
+                u_buf[k] = u_buf[k - 1] + l1s_chord(prev, pi, d);
+                if ((st = check_step(u_buf[k - 1], u_buf[k], i, r)) != L1S_OK)
+                    return st;
+            }
+            k++;
         }
-        u_buf[0] = 0;
-        for (size_t i = 1; i < m; i++) {
-            u_buf[i] = u_buf[i - 1] + l1s_chord(pts + (i - 1) * d, pts + i * d, d);
-            /* A chord can overflow, or vanish next to a huge u: the same
-             * checks as the stream, so both paths agree. */
-            if (!isfinite(u_buf[i]))
-                return fail(r, L1S_ERR_NOT_FINITE, i, 0);
-            if (!(u_buf[i] > u_buf[i - 1]))
-                return fail(r, L1S_ERR_NOT_INCREASING, i, 0);
-        }
+        pts = cp ? cp : points;
         u = u_buf;
     } else if (u_buf) {
         memcpy(u_buf, u, n * sizeof(double));
@@ -205,6 +215,8 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
             knots = m - 1; /* the closing repeat */
         } else if (chordal) {
             period_end = u[m - 1] + l1s_chord(pts + (m - 1) * d, pts, d);
+            if ((st = check_step(u[m - 1], period_end, n - 1, r)) != L1S_OK)
+                return st;
         } else {
             /* Caller's parameters: the closing repeat carries the period. */
             return fail(r, L1S_ERR_PERIOD, n - 1, 0);
@@ -226,13 +238,25 @@ static l1s_status run_engine(const prep *p, double *deriv, l1s_report *r)
     l1s_engine e = p->opt.engine;
     if (p->opt.method != L1S_METHOD_LOCAL)
         return l1s_global_fit(s, &p->opt, p->pts, deriv, r);
-    if (e == L1S_ENGINE_SERIAL)
-        return l1s_engine_serial(s, order, p->pts, deriv);
-    int threads = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
-    size_t chunk = p->opt.chunk > 0 ? p->opt.chunk : L1S_DEFAULT_CHUNK;
-    if (e == L1S_ENGINE_PIPELINE)
-        return l1s_engine_pipeline(s, order, p->pts, deriv, threads, chunk, p->opt.pin);
-    return l1s_engine_batch(s, order, p->pts, deriv, threads, chunk);
+    l1s_status st;
+    if (e == L1S_ENGINE_SERIAL) {
+        st = l1s_engine_serial(s, order, p->pts, deriv);
+    } else {
+        int threads = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
+        size_t chunk = p->opt.chunk > 0 ? p->opt.chunk : L1S_DEFAULT_CHUNK;
+        st = e == L1S_ENGINE_PIPELINE
+                 ? l1s_engine_pipeline(s, order, p->pts, deriv, threads, chunk, p->opt.pin)
+                 : l1s_engine_batch(s, order, p->pts, deriv, threads, chunk);
+    }
+    if (st != L1S_OK)
+        return st;
+    /* Finite data can still give slopes beyond the double range (huge
+     * values over tiny gaps): the window then yields NaN, reported here. */
+    size_t cells = s->n * s->d, total = (size_t)order * cells;
+    for (size_t k = 0; k < total; k++)
+        if (!isfinite(deriv[k]))
+            return fail(r, L1S_ERR_NOT_FINITE, (k % cells) / s->d, k % s->d);
+    return L1S_OK;
 }
 
 /* The engine wrote K blocks of knots x d; spread them to blocks of rows x d
@@ -292,8 +316,6 @@ l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const double 
         st = fail(report, L1S_ERR_NULL, 0, 0);
     if (st == L1S_OK && (st = run_engine(&p, deriv, report)) == L1S_OK) {
         spread_repeat(&p, deriv);
-        if (u_out && p.rows > p.seq.n)
-            u_out[p.rows - 1] = p.period_end;
         report_ok(report, p.rows);
     }
     prep_free(&p);
@@ -302,15 +324,13 @@ l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const double 
 
 l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
                            const double *params, const l1s_options *options,
-                           l1s_report *report, size_t *knots, double **u_out, double **derivs,
-                           double *period_end)
+                           l1s_report *report, l1s_hermite_data *out)
 {
     prep p;
     report_init(report);
-    if (!knots || !u_out || !derivs || !period_end)
+    if (!out)
         return fail(report, L1S_ERR_NULL, 0, 0);
-    *u_out = NULL;
-    *derivs = NULL;
+    memset(out, 0, sizeof *out);
     l1s_status st = functional ? prepare_functional(n, d, params, values, options, report, &p)
                                : prepare_curve(n, d, values, params, options, report, NULL, &p);
     if (st != L1S_OK) {
@@ -328,10 +348,7 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
         st = run_engine(&p, D + m * d, report);
     }
     if (st == L1S_OK) {
-        *knots = m;
-        *u_out = u;
-        *derivs = D;
-        *period_end = p.period_end;
+        *out = (l1s_hermite_data){m, p.opt.order, p.seq.closed, u, D, p.period_end};
         report_ok(report, p.rows);
     } else {
         free(u);

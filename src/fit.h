@@ -8,21 +8,26 @@
 
 #include "l1spline/l1spline.h"
 
+/* Hermite data of a fit: D^0..D^K at the knots. */
+typedef struct l1s_hermite_data {
+    size_t knots;      /* distinct knots m (closed: without the closing
+                          repeat; drop_duplicates: duplicates removed) */
+    int order;         /* K, as the fit used it */
+    int closed;        /* 0 or 1, as the fit used it */
+    double *u;         /* m parameters (malloc'ed) */
+    double *derivs;    /* K+1 blocks of m x d, D^0 = the knots' points
+                          (functional: the y rows); malloc'ed */
+    double period_end; /* closed: u[0] + period; open: u[m-1] */
+} l1s_hermite_data;
+
 /*
- * Fits and returns freshly allocated Hermite data (free both with free()):
- *   *knots: number of distinct knots m (closed: the closing repeat, if any,
- *           is not a knot; drop_duplicates: duplicates removed);
- *   *u_out: m parameters;  *derivs: K+1 blocks of m x d, D^0 = the knots'
- *           points (functional: the y rows), D^j in block j;
- *   *period_end: closed: parameter where the closing segment ends (u_out[0]
- *           + period); open: u_out[m-1].
- * functional != 0: values = y (n x d), params = x (required); the AXES frame
- * is used whatever options->frame says. Else values = points, params = u or
- * NULL for chordal.
+ * Fits and returns freshly allocated Hermite data in *out (the caller frees
+ * out->u and out->derivs with free()). functional != 0: values = y (n x d),
+ * params = x (required), and the AXES frame is used whatever options->frame
+ * says. Else values = points, params = u or NULL for chordal.
  */
 l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
                            const double *params, const l1s_options *options,
-                           l1s_report *report, size_t *knots, double **u_out,
-                           double **derivs, double *period_end);
+                           l1s_report *report, l1s_hermite_data *out);
 
 #endif

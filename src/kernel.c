@@ -12,6 +12,12 @@
 
 #include "window.h"
 
+/* Squares of numbers in this range neither overflow nor lose bits to
+ * underflow; outside it the chord and the frame rescale by a power of two,
+ * which is exact, so ordinary data keep the plain (fast) arithmetic. */
+#define SAFE_BIG 0x1p+500
+#define SAFE_SMALL 0x1p-500
+
 double l1s_chord(const double *a, const double *b, size_t d)
 {
     double s = 0;
@@ -19,7 +25,22 @@ double l1s_chord(const double *a, const double *b, size_t d)
         double t = b[c] - a[c];
         s += t * t;
     }
-    return sqrt(s);
+    if (s <= SAFE_BIG && s >= SAFE_SMALL)
+        return sqrt(s);
+    double big = 0;
+    for (size_t c = 0; c < d; c++) {
+        double t = fabs(b[c] - a[c]);
+        big = t > big ? t : big;
+    }
+    if (!(big > 0) || isinf(big))
+        return big == 0 ? 0 : big;
+    int e = ilogb(big);
+    double sum = 0;
+    for (size_t c = 0; c < d; c++) {
+        double t = ldexp(b[c] - a[c], -e);
+        sum += t * t;
+    }
+    return ldexp(sqrt(sum), e);
 }
 
 static double dot(const double *a, const double *b, size_t d)
@@ -33,25 +54,24 @@ static double dot(const double *a, const double *b, size_t d)
 /*
  * Gram-Schmidt (two passes, so the basis is orthonormal to rounding even
  * when a residual is small) over the nw vectors in w, in order, into E.
- * A residual below 1e-10 of the window's longest vector is rounding noise
- * (e.g. a chord that is zero in exact arithmetic) and is skipped, so the
- * frame is the one exact arithmetic would build. Returns the basis size.
+ * A vector is skipped when it is rounding noise, shorter than noise (about
+ * 2^-44 of the window's largest value |v|: a chord that is zero in exact
+ * arithmetic comes out at that size), or when its residual after the
+ * earlier vectors is below 1e-12 of its own length (it lies in their span
+ * to rounding). Genuine small features well above the noise keep their
+ * direction, so the frame is continuous in the data except where the
+ * tangent chord itself vanishes (README "Design"). Returns the basis size.
  * Rotating or reflecting the data rotates or reflects every vector, hence
  * the basis: the construction is equivariant.
  */
-static int build_frame(size_t d, double *w, int nw, double *E)
+static int build_frame(size_t d, double *w, int nw, double noise, double *E)
 {
     int k = 0;
     int kmax = d < 4 ? (int)d : 4;
-    double scale = 0;
-    for (int i = 0; i < nw; i++) {
-        double n0 = dot(w + (size_t)i * d, w + (size_t)i * d, d);
-        scale = n0 > scale ? n0 : scale;
-    }
-    double tiny = 1e-10 * sqrt(scale);
     for (int i = 0; i < nw && k < kmax; i++) {
         double *r = w + (size_t)i * d;
-        if (!(sqrt(dot(r, r, d)) > tiny))
+        double n0 = sqrt(dot(r, r, d));
+        if (!(n0 > noise))
             continue;
         for (int pass = 0; pass < 2; pass++)
             for (int j = 0; j < k; j++) {
@@ -61,7 +81,7 @@ static int build_frame(size_t d, double *w, int nw, double *E)
                     r[c] -= p * e[c];
             }
         double nr = sqrt(dot(r, r, d));
-        if (!(nr > tiny))
+        if (!(nr > 1e-12 * n0 && nr > noise))
             continue;
         double *e = E + (size_t)k * d;
         for (size_t c = 0; c < d; c++)
@@ -98,26 +118,23 @@ static int frame_vectors(size_t m, size_t d, const double *const *v, double *w)
     return m == 5 ? 4 : m == 4 ? 3 : 2;
 }
 
-/* Slopes of the m points along direction e (or coordinate c if e is NULL). */
-static void slopes(size_t m, size_t d, const double *u, const double *const *v,
-                   const double *e, size_t coord, double *h)
+/* Slopes of coordinate c of the m values (raw axes). */
+static void axis_slopes(size_t m, const double *du, const double *const *v, size_t c, double *h)
 {
-    if (!e) {
-        for (size_t j = 0; j + 1 < m; j++)
-            h[j] = (v[j + 1][coord] - v[j][coord]) / (u[j + 1] - u[j]);
-        return;
-    }
-    /* Coordinates relative to a middle point keep cancellation small. */
-    const double *o = v[m / 2];
-    double z[5];
-    for (size_t j = 0; j < m; j++) {
-        double s = 0;
-        for (size_t c = 0; c < d; c++)
-            s += (v[j][c] - o[c]) * e[c];
-        z[j] = s;
-    }
     for (size_t j = 0; j + 1 < m; j++)
-        h[j] = (z[j + 1] - z[j]) / (u[j + 1] - u[j]);
+        h[j] = (v[j + 1][c] - v[j][c]) / du[j];
+}
+
+/* Slopes along direction e of the centred values q (m x d, q_j = v_j - v_mid:
+ * coordinates relative to the middle point keep cancellation small). */
+static void frame_slopes(size_t m, size_t d, const double *du, const double *q, const double *e,
+                         double *h)
+{
+    double z[5];
+    for (size_t j = 0; j < m; j++)
+        z[j] = dot(q + j * d, e, d);
+    for (size_t j = 0; j + 1 < m; j++)
+        h[j] = (z[j + 1] - z[j]) / du[j];
 }
 
 /* Solves the m-point problem for one coordinate: b[0..m-1]. */
@@ -150,11 +167,13 @@ static void solve_points(size_t m, size_t d, l1s_frame frame, const double *u,
                          const double *const *v, double *const *out, int mid_only,
                          double *work)
 {
-    double h[4], b[5];
+    double du[4], h[4], b[5];
+    for (size_t j = 0; j + 1 < m; j++)
+        du[j] = u[j + 1] - u[j];
     if (frame == L1S_FRAME_AXES || d == 1 || m == 2) {
         /* d = 1: the frame is +-1 and the method is odd, so axes are exact. */
         for (size_t c = 0; c < d; c++) {
-            slopes(m, d, u, v, NULL, c, h);
+            axis_slopes(m, du, v, c, h);
             solve_coord(m, h, b, mid_only);
             for (size_t k = 0; k < m; k++)
                 if (out[k])
@@ -162,14 +181,37 @@ static void solve_points(size_t m, size_t d, l1s_frame frame, const double *u,
         }
         return;
     }
-    double *w = work, *E = work + 4 * d;
-    int nb = build_frame(d, w, frame_vectors(m, d, v, w), E);
+    double *w = work, *E = work + 4 * d, *q = work + 8 * d;
+    const double *o = v[m / 2];
+    double vmax = 0;
+    for (size_t j = 0; j < m; j++)
+        for (size_t c = 0; c < d; c++) {
+            q[j * d + c] = v[j][c] - o[c];
+            double a = fabs(v[j][c]);
+            vmax = a > vmax ? a : vmax;
+        }
+    int nw = frame_vectors(m, d, v, w);
+    /* Rounding noise of differences of values up to vmax (2^-42 = 1024 eps). */
+    double noise = 0x1p-42 * vmax;
+    double wmax = 0;
+    for (size_t i = 0; i < (size_t)nw * d; i++) {
+        double a = fabs(w[i]);
+        wmax = a > wmax ? a : wmax;
+    }
+    if (wmax > 0 && isfinite(wmax) && !(wmax <= SAFE_BIG && wmax >= SAFE_SMALL)) {
+        /* Squares would overflow or underflow: rescale (exactly) first. */
+        int e = ilogb(wmax);
+        for (size_t i = 0; i < (size_t)nw * d; i++)
+            w[i] = ldexp(w[i], -e);
+        noise = ldexp(noise, -e);
+    }
+    int nb = build_frame(d, w, nw, noise, E);
     for (size_t k = 0; k < m; k++)
         if (out[k])
             memset(out[k], 0, d * sizeof(double));
     for (int f = 0; f < nb; f++) {
         const double *e = E + (size_t)f * d;
-        slopes(m, d, u, v, e, 0, h);
+        frame_slopes(m, d, du, q, e, h);
         solve_coord(m, h, b, mid_only);
         for (size_t k = 0; k < m; k++)
             if (out[k])
@@ -233,7 +275,7 @@ void l1s_order_step(const l1s_seq *s, const double *in, double *out, size_t lo, 
     }
     if (n < 5) {
         /* One short window: rows outside [lo, hi) go to a scratch row. */
-        double *scratch = work + 8 * d;
+        double *scratch = work + L1S_KERNEL_SCRATCH(d);
         const double *v[4];
         double *o[4];
         for (size_t k = 0; k < n; k++) {
@@ -244,20 +286,19 @@ void l1s_order_step(const l1s_seq *s, const double *in, double *out, size_t lo, 
         return;
     }
     for (size_t i = lo; i < hi; i++) {
-        size_t first = i < 2 ? 0 : i > n - 3 ? n - 5 : i - 2;
+        int slot;
+        size_t first = l1s_window_of(i, n, &slot);
         for (int j = 0; j < 5; j++) {
             u5[j] = s->u[first + (size_t)j];
             v5[j] = in + (first + (size_t)j) * d;
         }
-        if (first + 2 == i) {
+        if (slot < 0) {
             l1s_kernel_window(d, s->frame, u5, v5, out + i * d, NULL, work);
         } else {
             /* First two / last two points: b1, b2 or b4, b5 of the end window. */
-            double *scratch = work + 8 * d;
             double *ends[4] = {NULL, NULL, NULL, NULL};
-            size_t slot = i < 2 ? i : i - (n - 2) + 2;
             ends[slot] = out + i * d;
-            l1s_kernel_window(d, s->frame, u5, v5, scratch, ends, work);
+            l1s_kernel_window(d, s->frame, u5, v5, work + L1S_KERNEL_SCRATCH(d), ends, work);
         }
     }
 }

@@ -21,7 +21,9 @@ typedef struct l1s_seq {
 } l1s_seq;
 
 /* Doubles of scratch the kernel needs for dimension d (per thread). */
-#define L1S_KERNEL_WORK(d) (9 * (size_t)(d) + 16)
+#define L1S_KERNEL_WORK(d) (14 * (size_t)(d))
+/* The last d doubles of that work are free for the caller's scratch row. */
+#define L1S_KERNEL_SCRATCH(d) (13 * (size_t)(d))
 
 /*
  * One five-point window: u[0..4] strictly increasing, v[0..4] the five values
@@ -42,6 +44,24 @@ void l1s_kernel_window(size_t d, l1s_frame frame, const double u[5],
 void l1s_kernel_short(size_t m, size_t d, l1s_frame frame, const double *u,
                       const double *const *v, double *const *out,
                       double *work);
+
+/* Row i of an open sequence of n >= 5 rows comes from the window that starts
+ * at the returned row; *slot is -1 for its middle, else the ends[] slot of
+ * l1s_kernel_window (0, 1: b1, b2 of the first window; 2, 3: b4, b5 of the
+ * last). n may be SIZE_MAX while the end of a stream is not known. */
+static inline size_t l1s_window_of(size_t i, size_t n, int *slot)
+{
+    if (i < 2) {
+        *slot = (int)i;
+        return 0;
+    }
+    if (i + 2 >= n) {
+        *slot = (int)(i + 4 - n);
+        return n - 5;
+    }
+    *slot = -1;
+    return i - 2;
+}
 
 /*
  * One order step for the points lo <= i < hi: out (n x d) row i receives the

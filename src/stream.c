@@ -147,18 +147,14 @@ static void compute_row(l1s_stream *s, int j, size_t i, size_t n)
 {
     double u5[5];
     const double *v5[5];
-    double *ends[4] = {NULL, NULL, NULL, NULL};
-    if (i < 2) {
-        window(s, j, 0, u5, v5);
-        ends[i] = ring_row(s, j, i);
-    } else if (i + 2 >= n) {
-        window(s, j, n - 5, u5, v5);
-        ends[i + 4 - n] = ring_row(s, j, i);
-    } else {
-        window(s, j, i - 2, u5, v5);
+    int slot;
+    window(s, j, l1s_window_of(i, n, &slot), u5, v5);
+    if (slot < 0) {
         l1s_kernel_window(s->d, s->frame, u5, v5, ring_row(s, j, i), NULL, s->work);
         return;
     }
+    double *ends[4] = {NULL, NULL, NULL, NULL};
+    ends[slot] = ring_row(s, j, i);
     l1s_kernel_window(s->d, s->frame, u5, v5, s->scratch, ends, s->work);
 }
 
@@ -201,6 +197,11 @@ static l1s_status advance(l1s_stream *s, int complete)
         size_t i = s->delivered;
         for (size_t j = 0; j < k1; j++)
             memcpy(s->row + j * d, ring_row(s, (int)j, i), d * sizeof(double));
+        /* Finite points can still give slopes beyond the double range; the
+         * window then yields NaN (as in l1s_fit_curve's final check). */
+        for (size_t c = 0; c < k1 * d; c++)
+            if (!isfinite(s->row[c]))
+                return fail(s, L1S_ERR_NOT_FINITE, s->source[i & s->mask]);
         s->in_callback = 1;
         int stop = s->callback(s->user, i, s->u[i & s->mask], s->row);
         s->in_callback = 0;

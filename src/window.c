@@ -18,6 +18,7 @@
  */
 #include "window.h"
 
+#include <limits.h>
 #include <math.h>
 
 #define K_CH 1.5497035468911724427 /* 8K/3, clamped high (section 3) */
@@ -224,7 +225,8 @@ static double solve_mid(const side *a, const side *b, double m)
     }
 }
 
-double l1s_side_y(double x, double delta)
+/* Section 3: the side minimiser y*(x; delta) (unique). */
+static double side_y(double x, double delta)
 {
     if (x > 0) {
         double lo = -K_Y_LO * x, hi = K_Y_HI * x;
@@ -237,24 +239,72 @@ double l1s_side_y(double x, double delta)
     return 0;
 }
 
-double l1s_window_b3(double h1, double h2, double h3, double h4)
+/* Slopes whose largest magnitude lies outside [2^-500, 2^500] are solved
+ * rescaled by a power of two (exact: the method is homogeneous of degree
+ * one), so nothing in the solver overflows or underflows. Returns the
+ * exponent to scale by, 0 for the common case, or INT_MIN if a slope is not
+ * finite (the window then has no answer: NaN). */
+static int exponent_of(const double *h, int m)
+{
+    double big = 0;
+    for (int i = 0; i < m; i++) {
+        double a = fabs(h[i]);
+        if (!(a <= big)) {
+            if (isnan(a))
+                return INT_MIN;
+            big = a;
+        }
+    }
+    if (big <= 0x1p+500 && (big >= 0x1p-500 || big == 0))
+        return 0;
+    if (!isfinite(big))
+        return INT_MIN;
+    return ilogb(big);
+}
+
+static double mid5(const double h[4])
 {
     side a, b;
-    side_phi(&a, h2, h1 - h2);
-    side_phi(&b, h3, h4 - h3);
-    return solve_mid(&a, &b, 0.5 * h2 + 0.5 * h3);
+    side_phi(&a, h[1], h[0] - h[1]);
+    side_phi(&b, h[2], h[3] - h[2]);
+    return solve_mid(&a, &b, 0.5 * h[1] + 0.5 * h[2]);
+}
+
+double l1s_window_b3(double h1, double h2, double h3, double h4)
+{
+    double h[4] = {h1, h2, h3, h4};
+    int e = exponent_of(h, 4);
+    if (e == 0)
+        return mid5(h);
+    if (e == INT_MIN)
+        return NAN;
+    for (int i = 0; i < 4; i++)
+        h[i] = ldexp(h[i], -e);
+    return ldexp(mid5(h), e);
 }
 
 void l1s_window5(const double h[4], double b[5])
 {
-    double b3 = l1s_window_b3(h[0], h[1], h[2], h[3]);
-    double b2 = h[1] + l1s_side_y(b3 - h[1], h[0] - h[1]);
-    double b4 = h[2] + l1s_side_y(b3 - h[2], h[3] - h[2]);
-    b[0] = h[0] + L1S_R * (b2 - h[0]);
+    int e = exponent_of(h, 4);
+    if (e == INT_MIN) {
+        for (int i = 0; i < 5; i++)
+            b[i] = NAN;
+        return;
+    }
+    double g[4];
+    for (int i = 0; i < 4; i++)
+        g[i] = e ? ldexp(h[i], -e) : h[i];
+    double b3 = mid5(g);
+    double b2 = g[1] + side_y(b3 - g[1], g[0] - g[1]);
+    double b4 = g[2] + side_y(b3 - g[2], g[3] - g[2]);
+    b[0] = g[0] + L1S_R * (b2 - g[0]);
     b[1] = b2;
     b[2] = b3;
     b[3] = b4;
-    b[4] = h[3] + L1S_R * (b4 - h[3]);
+    b[4] = g[3] + L1S_R * (b4 - g[3]);
+    if (e)
+        for (int i = 0; i < 5; i++)
+            b[i] = ldexp(b[i], e);
 }
 
 void l1s_window3(const double h[2], double b[3])
@@ -272,13 +322,25 @@ void l1s_window4(const double h[3], double b[4])
      * regime, and c is none of phi's constants, so it is never identically
      * 0 on a piece: the minimiser is unique (no tie-break needed) and the
      * result is mirror symmetric up to rounding. */
+    int e = exponent_of(h, 3);
+    if (e == INT_MIN) {
+        for (int i = 0; i < 4; i++)
+            b[i] = NAN;
+        return;
+    }
+    double g[3];
+    for (int i = 0; i < 3; i++)
+        g[i] = e ? ldexp(h[i], -e) : h[i];
     side a, s;
-    side_abs(&a, h[0]);
-    side_phi(&s, h[1], h[2] - h[1]);
-    double b2 = solve_mid(&a, &s, 0.5 * h[0] + 0.5 * h[1]);
-    double b3 = h[1] + l1s_side_y(b2 - h[1], h[2] - h[1]);
-    b[0] = h[0] + L1S_R * (b2 - h[0]);
+    side_abs(&a, g[0]);
+    side_phi(&s, g[1], g[2] - g[1]);
+    double b2 = solve_mid(&a, &s, 0.5 * g[0] + 0.5 * g[1]);
+    double b3 = g[1] + side_y(b2 - g[1], g[2] - g[1]);
+    b[0] = g[0] + L1S_R * (b2 - g[0]);
     b[1] = b2;
     b[2] = b3;
-    b[3] = h[2] + L1S_R * (b3 - h[2]);
+    b[3] = g[2] + L1S_R * (b3 - g[2]);
+    if (e)
+        for (int i = 0; i < 4; i++)
+            b[i] = ldexp(b[i], e);
 }

@@ -11,16 +11,15 @@
 #define L1S_C 1.4415184401122528880 /* 2 (sqrt(10) - 1) / 3 */
 #define L1S_R (-0.36754446796632413360) /* (sqrt(10) - 5) / 5 */
 
-/* Section 3: the side minimiser y*(x; delta) (unique). The side's inner
- * derivative is h + y*: b2 = h2 + y*(b3 - h2; h1 - h2). */
-double l1s_side_y(double x, double delta);
-
 /* Section 4: the tie-broken middle derivative b3 = clamp((h2 + h3) / 2,
  * alpha1, alpha2) of the five-point window with slopes h1..h4. */
 double l1s_window_b3(double h1, double h2, double h3, double h4);
 
 /* All five derivatives of the window: b[2] = l1s_window_b3(h...), the
- * sides from section 3 and the free ends from section 2. */
+ * sides from section 3 (b2 = h2 + y*(b3 - h2; h1 - h2), y* the unique side
+ * minimiser) and the free ends from section 2.
+ * Slopes are rescaled by a power of two (exactly) when their magnitude is
+ * beyond 2^+-500; a non-finite slope gives NaN results. */
 void l1s_window5(const double h[4], double b[5]);
 
 /* Section 5, short sequences (the whole sequence is one window):

@@ -357,8 +357,10 @@ static void test_degenerate_parameters(void **state)
     assert_int_equal(l1s_stream_error_index(st), 2);
     l1s_stream_free(st);
     assert_int_equal(l1s_stream_create(&st, 2, NULL, collect, &s), L1S_OK);
+    /* The chord to point 2 (sqrt(2) 1e308) is finite (l1s_chord rescales);
+     * u overflows at point 3, 2 sqrt(2) 1e308 from the start. */
     assert_int_equal(l1s_stream_push(st, 4, huge), L1S_ERR_NOT_FINITE);
-    assert_int_equal(l1s_stream_error_index(st), 2);
+    assert_int_equal(l1s_stream_error_index(st), 3);
     assert_int_equal(s.count, 0);
     l1s_stream_free(st);
     sink_free(&s);
