@@ -20,9 +20,13 @@
  *  - The library never prints, never aborts and never exits.
  *  - Thread safety: every function is reentrant. A curve is immutable after
  *    it is built, so any number of threads may evaluate one curve at once.
- *    A stream must be used by one thread at a time. Fits may start worker
- *    threads internally (options.engine, options.threads); they are joined
- *    before the call returns.
+ *    A stream must be used by one thread at a time. Fits may use worker
+ *    threads (options.engine, options.threads): pipeline workers are joined
+ *    before the call returns; the batch engine's OpenMP team stays in
+ *    libgomp's pool, as OpenMP does.
+ *  - hwloc is loaded once per process for the default thread count; a
+ *    broken OS topology can make hwloc itself print a warning on stderr
+ *    (set HWLOC_HIDE_ERRORS=1 to silence it).
  */
 #ifndef L1SPLINE_L1SPLINE_H
 #define L1SPLINE_L1SPLINE_H
@@ -80,7 +84,8 @@ L1S_API const char *l1s_status_message(l1s_status status);
 typedef enum l1s_frame {
     L1S_FRAME_LOCAL = 0, /* orthonormal frame of the window's own points
                             (rotation invariant; README "Design") */
-    L1S_FRAME_AXES = 1   /* the raw axes: the paper's coordinate-wise method */
+    L1S_FRAME_AXES = 1   /* the raw axes: the paper's coordinate-wise method
+                            (the global methods always use it) */
 } l1s_frame;
 
 /* Which engine computes the derivatives. All give bit-identical results. */
