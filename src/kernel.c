@@ -260,6 +260,51 @@ static void closed_window(const l1s_seq *s, const double *in, size_t i, double u
     }
 }
 
+/* Rows [lo, hi) of an open sequence of n >= 5 rows, window by window. */
+static void window_rows(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi,
+                        double *work)
+{
+    size_t n = s->n, d = s->d;
+    const double *v5[5];
+    double u5[5];
+    for (size_t i = lo; i < hi; i++) {
+        int slot;
+        size_t first = l1s_window_of(i, n, &slot);
+        for (int j = 0; j < 5; j++) {
+            u5[j] = s->u[first + (size_t)j];
+            v5[j] = in + (first + (size_t)j) * d;
+        }
+        if (slot < 0) {
+            l1s_kernel_window(d, s->frame, u5, v5, out + i * d, NULL, work);
+        } else {
+            /* First two / last two points: b1, b2 or b4, b5 of the end window. */
+            double *ends[4] = {NULL, NULL, NULL, NULL};
+            ends[slot] = out + i * d;
+            l1s_kernel_window(d, s->frame, u5, v5, work + L1S_KERNEL_SCRATCH(d), ends, work);
+        }
+    }
+}
+
+/* Interior rows [lo, hi) (2 <= lo, hi <= n - 2) of an open sequence in the
+ * raw axes. */
+static void axes_interior(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi)
+{
+    size_t d = s->d;
+    const double *u = s->u;
+    for (size_t c = 0; c < d; c++) {
+        double h0 = (in[(lo - 1) * d + c] - in[(lo - 2) * d + c]) / (u[lo - 1] - u[lo - 2]);
+        double h1 = (in[lo * d + c] - in[(lo - 1) * d + c]) / (u[lo] - u[lo - 1]);
+        double h2 = (in[(lo + 1) * d + c] - in[lo * d + c]) / (u[lo + 1] - u[lo]);
+        for (size_t i = lo; i < hi; i++) {
+            double h3 = (in[(i + 2) * d + c] - in[(i + 1) * d + c]) / (u[i + 2] - u[i + 1]);
+            out[i * d + c] = l1s_window_b3(h0, h1, h2, h3);
+            h0 = h1;
+            h1 = h2;
+            h2 = h3;
+        }
+    }
+}
+
 void l1s_order_step(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi,
                     double *work)
 {
@@ -285,20 +330,16 @@ void l1s_order_step(const l1s_seq *s, const double *in, double *out, size_t lo, 
         l1s_kernel_short(n, d, s->frame, s->u, v, o, work);
         return;
     }
-    for (size_t i = lo; i < hi; i++) {
-        int slot;
-        size_t first = l1s_window_of(i, n, &slot);
-        for (int j = 0; j < 5; j++) {
-            u5[j] = s->u[first + (size_t)j];
-            v5[j] = in + (first + (size_t)j) * d;
-        }
-        if (slot < 0) {
-            l1s_kernel_window(d, s->frame, u5, v5, out + i * d, NULL, work);
-        } else {
-            /* First two / last two points: b1, b2 or b4, b5 of the end window. */
-            double *ends[4] = {NULL, NULL, NULL, NULL};
-            ends[slot] = out + i * d;
-            l1s_kernel_window(d, s->frame, u5, v5, work + L1S_KERNEL_SCRATCH(d), ends, work);
+    if (s->frame == L1S_FRAME_AXES || d == 1) {
+        /* Raw axes: each slope serves four windows, so roll them along the
+         * interior rows (the same expressions as solve_points: same bits). */
+        size_t ilo = lo > 2 ? lo : 2, ihi = hi < n - 2 ? hi : n - 2;
+        if (ilo < ihi) {
+            window_rows(s, in, out, lo, ilo, work);
+            axes_interior(s, in, out, ilo, ihi);
+            window_rows(s, in, out, ihi, hi, work);
+            return;
         }
     }
+    window_rows(s, in, out, lo, hi, work);
 }
