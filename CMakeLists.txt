@@ -50,6 +50,15 @@ target_compile_definitions(l1spline_obj PRIVATE L1S_BUILDING
   L1S_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(l1spline_obj PUBLIC ${l1s_deps})
 l1s_target_flags(l1spline_obj)
+# The per-window hot path: gcc's vectoriser turns its short, d-wide loops
+# into slower code (order step of a 3-D curve: 303 ns a point vectorised,
+# 236 without; raw axes 129 against 119). Vectorisation never changes the
+# bits here (no reassociation), so this is a speed choice only.
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/kernel.c"
+    "${CMAKE_CURRENT_SOURCE_DIR}/src/window.c" TARGET_DIRECTORY l1spline_obj
+    PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
+endif()
 
 set(l1s_public_includes "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
