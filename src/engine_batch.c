@@ -73,7 +73,8 @@ static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, d
         for (int j = 1; j <= order; j++) {
             const double *in = j == 1 ? p : deriv + (size_t)(j - 2) * block;
             double *out = deriv + (size_t)(j - 1) * block;
-            /* Dynamic: window costs vary (the bracketed Newton case). */
+            /* Dynamic: a window costs more or less with its data (the
+             * length of the piece walk). */
 #pragma omp for schedule(dynamic) nowait
             for (size_t c = 0; c < nc; c++) {
                 range r = chunk_rows(n, chunk, c);

@@ -4,6 +4,8 @@
  * diagnostics, atomic output, and the numbers, which must read back to the
  * input's bits (D^0) and to the library's own bits (D^1.., called directly).
  */
+#include "test_cli_support.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -23,124 +25,6 @@
 #include <cmocka.h>
 
 #include "l1spline/l1spline.h"
-
-extern char **environ;
-
-static char dir[256];
-static const char *cli;
-
-/* ---- files and processes ---- */
-
-static const char *path_of(const char *name)
-{
-    static char buf[64][512]; /* a ring: paths stay valid for a while */
-    static int k;
-    char *p = buf[k++ % 64];
-    snprintf(p, 512, "%s/%s", dir, name);
-    return p;
-}
-
-static const char *write_file(const char *name, const char *text)
-{
-    const char *p = path_of(name);
-    FILE *f = fopen(p, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
-    assert_int_equal(fclose(f), 0);
-    return p;
-}
-
-static char *read_all(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *s = malloc(cap);
-    assert_non_null(s);
-    size_t got;
-    while ((got = fread(s + n, 1, cap - n - 1, f)) > 0) {
-        n += got;
-        if (cap - n < 2) {
-            cap *= 2;
-            char *grown = realloc(s, cap);
-            assert_non_null(grown);
-            s = grown;
-        }
-    }
-    fclose(f);
-    s[n] = '\0';
-    if (len)
-        *len = n;
-    return s;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* No temporary output file left anywhere in the directory. */
-static int temp_files_left(void)
-{
-    DIR *d = opendir(dir);
-    assert_non_null(d);
-    int found = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        found |= strstr(e->d_name, ".tmp.") != NULL;
-    closedir(d);
-    return found;
-}
-
-typedef struct result {
-    int status;
-    char *out, *err;
-    size_t out_len;
-} result;
-
-static void result_free(result *r)
-{
-    free(r->out);
-    free(r->err);
-}
-
-/* Runs the CLI with argv (NULL-terminated, without the program), standard
- * input from in_path (NULL: /dev/null), standard output to out_path (NULL:
- * a file that is read back into r->out). */
-static void run_io(result *r, const char *in_path, const char *out_path, const char *const *args)
-{
-    const char *argv[64];
-    int n = 0;
-    argv[n++] = cli;
-    for (; args[n - 1]; n++) {
-        assert_true(n < 63);
-        argv[n] = args[n - 1];
-    }
-    argv[n] = NULL;
-    const char *so = out_path ? out_path : path_of("stdout.txt");
-    const char *se = path_of("stderr.txt");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, in_path ? in_path : "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, so, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, se, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid;
-    int rc = posix_spawn(&pid, cli, &fa, NULL, (char *const *)argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    assert_int_equal(rc, 0);
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    assert_true(WIFEXITED(st));
-    r->status = WEXITSTATUS(st);
-    r->out = out_path ? NULL : read_all(so, &r->out_len);
-    r->err = read_all(se, NULL);
-    assert_non_null(r->err);
-}
-
-#define RUN(r, ...) run_io(r, NULL, NULL, (const char *const[]){__VA_ARGS__, NULL})
-#define RUN_IN(r, in, ...) run_io(r, in, NULL, (const char *const[]){__VA_ARGS__, NULL})
 
 /* ---- CSV of numbers back ---- */
 
@@ -192,11 +76,6 @@ static void parse_output(const char *s, table *t)
     }
 }
 
-static int same_bits(double a, double b)
-{
-    return memcmp(&a, &b, sizeof a) == 0;
-}
-
 /* ---- deterministic data ---- */
 
 static uint64_t rng = 0x2545F4914F6CDD1Dull;
@@ -216,7 +95,7 @@ static double uniform(void)
 static const char *write_numbers(const char *name, const char *header, const char *sep, size_t rows,
                                  size_t cols, const double *v)
 {
-    const char *p = path_of(name);
+    const char *p = tc_path(name);
     FILE *f = fopen(p, "wb");
     assert_non_null(f);
     if (header)
@@ -226,33 +105,6 @@ static const char *write_numbers(const char *name, const char *header, const cha
             fprintf(f, "%.17g%s", v[i * cols + c], c + 1 < cols ? sep : "\n");
     assert_int_equal(fclose(f), 0);
     return p;
-}
-
-/* ---- fixtures ---- */
-
-static int setup(void **state)
-{
-    (void)state;
-    cli = getenv("L1S_CLI");
-    if (!cli || !*cli)
-        return -1;
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/l1s_cli_XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    DIR *d = opendir(dir);
-    if (d) {
-        struct dirent *e;
-        while ((e = readdir(d)))
-            if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
-                unlink(path_of(e->d_name));
-        closedir(d);
-    }
-    return rmdir(dir);
 }
 
 /* ---- bad input: exact messages, status 2, no output file ---- */
@@ -318,10 +170,10 @@ static const bad_case bad_cases[] = {
 static void test_bad_inputs(void **state)
 {
     (void)state;
-    const char *out = path_of("out.csv");
+    const char *out = tc_path("out.csv");
     for (size_t k = 0; k < sizeof bad_cases / sizeof bad_cases[0]; k++) {
         const bad_case *c = &bad_cases[k];
-        const char *in = write_file(c->name, c->input);
+        const char *in = tc_write_text(c->name, c->input);
         const char *args[12];
         int n = 0;
         for (; c->args[n]; n++)
@@ -330,8 +182,8 @@ static void test_bad_inputs(void **state)
         args[n++] = out;
         args[n++] = in;
         args[n] = NULL;
-        result r;
-        run_io(&r, NULL, NULL, args);
+        tc_result r;
+        tc_run_io(&r, NULL, NULL, args);
         char want[1024] = "l1spline: ";
         size_t k0 = strlen(want);
         snprintf(want + k0, sizeof want - k0 - 1, c->message, in);
@@ -342,9 +194,9 @@ static void test_bad_inputs(void **state)
         assert_int_equal(r.status, 2);
         assert_string_equal(r.err, want);
         assert_int_equal(r.out_len, 0);
-        assert_false(exists(out));
-        assert_false(temp_files_left());
-        result_free(&r);
+        assert_false(tc_exists(out));
+        assert_false(tc_temp_left());
+        tc_free(&r);
     }
 }
 
@@ -352,8 +204,8 @@ static void test_bad_inputs(void **state)
 static void test_bad_usage(void **state)
 {
     (void)state;
-    const char *in = write_file("ok.csv", "0,0\n1,1\n2,0\n3,1\n");
-    const char *out = path_of("out.csv");
+    const char *in = tc_write_text("ok.csv", "0,0\n1,1\n2,0\n3,1\n");
+    const char *out = tc_path("out.csv");
     static const struct {
         const char *args[6];
         const char *message;
@@ -388,39 +240,39 @@ static void test_bad_usage(void **state)
             args[n++] = in;
         }
         args[n] = NULL;
-        result r;
-        run_io(&r, NULL, NULL, args);
+        tc_result r;
+        tc_run_io(&r, NULL, NULL, args);
         char want[512];
         snprintf(want, sizeof want, "%s\n", cases[k].message);
         assert_string_equal(r.err, want);
         assert_int_equal(r.status, 2);
-        assert_false(exists(out));
-        result_free(&r);
+        assert_false(tc_exists(out));
+        tc_free(&r);
     }
     /* A missing value, with nothing after the option. */
-    result r;
-    RUN(&r, "fit", in, "--order");
+    tc_result r;
+    TC_RUN(&r, "fit", in, "--order");
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, "l1spline: option '--order' needs a value\n");
-    result_free(&r);
-    run_io(&r, NULL, NULL, (const char *const[]){NULL});
+    tc_free(&r);
+    tc_run_io(&r, NULL, NULL, (const char *const[]){NULL});
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, "l1spline: missing command: fit, sample, plot, demo or info (see "
                                "'l1spline --help')\n");
-    result_free(&r);
-    RUN(&r, "fit", in, "other.csv");
+    tc_free(&r);
+    TC_RUN(&r, "fit", in, "other.csv");
     assert_int_equal(r.status, 2);
     char want[1024];
     snprintf(want, sizeof want, "l1spline: fit: more than one input ('%s' and 'other.csv')\n", in);
     assert_string_equal(r.err, want);
-    result_free(&r);
+    tc_free(&r);
     /* An input that does not exist. */
-    RUN(&r, "fit", path_of("missing.csv"));
+    TC_RUN(&r, "fit", tc_path("missing.csv"));
     snprintf(want, sizeof want, "l1spline: cannot open '%s': No such file or directory\n",
-             path_of("missing.csv"));
+             tc_path("missing.csv"));
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, want);
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* An output path that cannot be written: status 2, named; an existing OUT
@@ -428,63 +280,63 @@ static void test_bad_usage(void **state)
 static void test_output_atomic(void **state)
 {
     (void)state;
-    const char *good = write_file("good.csv", "0,0\n1,1\n2,0\n3,1\n");
-    const char *bad = write_file("bad.csv", "0,0\n1,1\n1,x\n");
-    const char *nowhere = path_of("no/such/dir/out.csv");
-    result r;
-    RUN(&r, "fit", "-o", nowhere, good);
+    const char *good = tc_write_text("good.csv", "0,0\n1,1\n2,0\n3,1\n");
+    const char *bad = tc_write_text("bad.csv", "0,0\n1,1\n1,x\n");
+    const char *nowhere = tc_path("no/such/tc_dir/out.csv");
+    tc_result r;
+    TC_RUN(&r, "fit", "-o", nowhere, good);
     char want[1024];
     snprintf(want, sizeof want, "l1spline: cannot write '%s': No such file or directory\n",
              nowhere);
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, want);
-    result_free(&r);
+    tc_free(&r);
 
-    RUN(&r, "fit", "-o", dir, good); /* a directory */
-    snprintf(want, sizeof want, "l1spline: cannot write '%s': Is a directory\n", dir);
+    TC_RUN(&r, "fit", "-o", tc_dir, good); /* a directory */
+    snprintf(want, sizeof want, "l1spline: cannot write '%s': Is a directory\n", tc_dir);
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, want);
-    result_free(&r);
+    tc_free(&r);
 
-    const char *out = write_file("kept.csv", "OLD\n");
-    RUN(&r, "fit", "--output", out, bad);
+    const char *out = tc_write_text("kept.csv", "OLD\n");
+    TC_RUN(&r, "fit", "--output", out, bad);
     assert_int_equal(r.status, 2);
-    char *s = read_all(out, NULL);
+    char *s = tc_read(out, NULL);
     assert_string_equal(s, "OLD\n");
     free(s);
-    assert_false(temp_files_left());
-    result_free(&r);
+    assert_false(tc_temp_left());
+    tc_free(&r);
 
     /* Success replaces it, and prints nothing on stdout or stderr. */
-    RUN(&r, "fit",
+    TC_RUN(&r, "fit",
         "--output="
         "",
         good);
     assert_int_equal(r.status, 2); /* an empty file name */
-    result_free(&r);
-    RUN(&r, "fit", "-o", out, good);
+    tc_free(&r);
+    TC_RUN(&r, "fit", "-o", out, good);
     assert_int_equal(r.status, 0);
     assert_int_equal(r.out_len, 0);
     assert_string_equal(r.err, "");
-    s = read_all(out, NULL);
+    s = tc_read(out, NULL);
     assert_true(strncmp(s, "u,x,y,d1_x,d1_y\n0,0,0,", 22) == 0);
     free(s);
-    assert_false(temp_files_left());
-    result_free(&r);
+    assert_false(tc_temp_left());
+    tc_free(&r);
 }
 
 /* Standard output that fails (a full disk): status 1, one line. */
 static void test_write_failure(void **state)
 {
     (void)state;
-    if (!exists("/dev/full"))
+    if (!tc_exists("/dev/full"))
         skip();
-    const char *good = write_file("good.csv", "0,0\n1,1\n2,0\n3,1\n");
-    result r;
-    run_io(&r, NULL, "/dev/full", (const char *const[]){"fit", good, NULL});
+    const char *good = tc_write_text("good.csv", "0,0\n1,1\n2,0\n3,1\n");
+    tc_result r;
+    tc_run_io(&r, NULL, "/dev/full", (const char *const[]){"fit", good, NULL});
     assert_int_equal(r.status, 1);
     assert_string_equal(r.err, "l1spline: write error on '<stdout>': No space left on device\n");
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* ---- good fits: the numbers ---- */
@@ -507,8 +359,8 @@ static void test_functional_bits(void **state)
         rows[i * 3 + 2] = y[i * M + 1];
     }
     const char *in = write_numbers("func.csv", "time,volt,amp", ",", N, 3, rows);
-    result r;
-    RUN(&r, "fit", "--functional", "--order", "3", in);
+    tc_result r;
+    TC_RUN(&r, "fit", "--functional", "--order", "3", in);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.err, "");
     table t;
@@ -525,21 +377,21 @@ static void test_functional_bits(void **state)
     char buf[64];
     for (size_t i = 0; i < N; i++) {
         const double *row = t.v + i * t.cols;
-        assert_true(same_bits(row[0], x[i]));
+        assert_true(tc_same_bits(row[0], x[i]));
         for (size_t c = 0; c < M; c++) {
-            assert_true(same_bits(row[1 + c], y[i * M + c]));
+            assert_true(tc_same_bits(row[1 + c], y[i * M + c]));
             snprintf(buf, sizeof buf, "%.17g", y[i * M + c]);
             assert_string_equal(t.text[i * t.cols + 1 + c], buf);
             for (size_t j = 1; j <= K; j++) {
                 double lib = deriv[(j - 1) * N * M + i * M + c];
-                assert_true(same_bits(row[1 + j * M + c], lib));
+                assert_true(tc_same_bits(row[1 + j * M + c], lib));
                 snprintf(buf, sizeof buf, "%.17g", lib);
                 assert_string_equal(t.text[i * t.cols + 1 + j * M + c], buf);
             }
         }
     }
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* Values across the whole double range (random bit patterns, subnormals,
@@ -565,15 +417,15 @@ static void test_number_text(void **state)
         rows[i * 2 + 1] = v;
     }
     const char *in = write_numbers("wide.csv", NULL, " ", N, 2, rows);
-    result r;
-    RUN(&r, "fit", "--functional", "--engine", "serial", in);
+    tc_result r;
+    TC_RUN(&r, "fit", "--functional", "--engine", "serial", in);
     assert_int_equal(r.status, 0);
     table t;
     parse_output(r.out, &t);
     assert_int_equal(t.rows, N);
     char buf[64];
     for (size_t i = 0; i < N; i++) {
-        assert_true(same_bits(t.v[i * 3 + 1], rows[i * 2 + 1]));
+        assert_true(tc_same_bits(t.v[i * 3 + 1], rows[i * 2 + 1]));
         snprintf(buf, sizeof buf, "%.17g", rows[i * 2 + 1]);
         assert_string_equal(t.text[i * 3 + 1], buf);
         snprintf(buf, sizeof buf, "%.17g", rows[i * 2]);
@@ -584,7 +436,7 @@ static void test_number_text(void **state)
             assert_string_equal(t.text[i * 3 + 2], buf);
     }
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* Parametric 3-D points: u and D^1, D^2 as l1s_fit_curve gives them. */
@@ -597,8 +449,8 @@ static void test_parametric_bits(void **state)
         for (size_t c = 0; c < D; c++)
             p[i * D + c] = (i ? p[(i - 1) * D + c] : 0) + uniform() - 0.3 * (double)c;
     const char *in = write_numbers("curve.csv", NULL, "\t", N, D, p);
-    result r;
-    RUN(&r, "fit", "--order", "2", "--frame", "local", in);
+    tc_result r;
+    TC_RUN(&r, "fit", "--order", "2", "--frame", "local", in);
     assert_int_equal(r.status, 0);
     table t;
     parse_output(r.out, &t);
@@ -611,18 +463,18 @@ static void test_parametric_bits(void **state)
     assert_int_equal(l1s_fit_curve(N, D, p, NULL, &o, u, deriv, &rep), L1S_OK);
     for (size_t i = 0; i < N; i++) {
         const double *row = t.v + i * t.cols;
-        assert_true(same_bits(row[0], u[i]));
+        assert_true(tc_same_bits(row[0], u[i]));
         for (size_t c = 0; c < D; c++) {
-            assert_true(same_bits(row[1 + c], p[i * D + c]));
+            assert_true(tc_same_bits(row[1 + c], p[i * D + c]));
             for (size_t j = 1; j <= K; j++)
-                assert_true(same_bits(row[1 + j * D + c], deriv[(j - 1) * N * D + i * D + c]));
+                assert_true(tc_same_bits(row[1 + j * D + c], deriv[(j - 1) * N * D + i * D + c]));
         }
     }
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
 
     /* The axes frame and the closed option reach the library too. */
-    RUN(&r, "fit", "--frame", "axes", "--closed", in);
+    TC_RUN(&r, "fit", "--frame", "axes", "--closed", in);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
     o.order = 1;
@@ -632,9 +484,9 @@ static void test_parametric_bits(void **state)
     assert_int_equal(t.rows, rep.points);
     for (size_t i = 0; i < N; i++)
         for (size_t c = 0; c < D; c++)
-            assert_true(same_bits(t.v[i * t.cols + 1 + D + c], deriv[i * D + c]));
+            assert_true(tc_same_bits(t.v[i * t.cols + 1 + D + c], deriv[i * D + c]));
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* --drop-duplicates: the repeats go, a note says how many, the rest is the
@@ -645,8 +497,8 @@ static void test_drop_duplicates(void **state)
     static const double p[] = {0, 0, 1, 0, 1, 0, 2, 1, 3, 1, 3, 1, 3, 1, 4, 0};
     static const double q[] = {0, 0, 1, 0, 2, 1, 3, 1, 4, 0}; /* without the repeats */
     const char *in = write_numbers("dups.csv", "a,b", ",", 8, 2, p);
-    result r;
-    RUN(&r, "fit", "--drop-duplicates", in);
+    tc_result r;
+    TC_RUN(&r, "fit", "--drop-duplicates", in);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.err, "l1spline: dropped 3 duplicate points\n");
     table t;
@@ -657,18 +509,18 @@ static void test_drop_duplicates(void **state)
     l1s_report rep;
     assert_int_equal(l1s_fit_curve(5, 2, q, NULL, NULL, u, deriv, &rep), L1S_OK);
     for (size_t i = 0; i < 5; i++) {
-        assert_true(same_bits(t.v[i * 5], u[i]));
+        assert_true(tc_same_bits(t.v[i * 5], u[i]));
         for (size_t c = 0; c < 2; c++) {
-            assert_true(same_bits(t.v[i * 5 + 1 + c], q[i * 2 + c]));
-            assert_true(same_bits(t.v[i * 5 + 3 + c], deriv[i * 2 + c]));
+            assert_true(tc_same_bits(t.v[i * 5 + 1 + c], q[i * 2 + c]));
+            assert_true(tc_same_bits(t.v[i * 5 + 3 + c], deriv[i * 2 + c]));
         }
     }
     table_free(&t);
-    result_free(&r);
-    RUN(&r, "fit", "--drop-duplicates", "--quiet", in);
+    tc_free(&r);
+    TC_RUN(&r, "fit", "--drop-duplicates", "--quiet", in);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.err, "");
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* Separators, blanks, CRLF, comments, a byte order mark and standard input
@@ -676,61 +528,61 @@ static void test_drop_duplicates(void **state)
 static void test_formats(void **state)
 {
     (void)state;
-    const char *comma = write_file("c.csv", "x,y\n0,1\n0.5,2\n1.25,2\n2,-1e-3\n3,7\n");
-    const char *semi = write_file("s.csv", "x;y\n0;1\n0.5;2\n1.25;2\n2;-1e-3\n3;7\n");
-    const char *tab = write_file("t.csv", "x\ty\n0\t1\n0.5\t 2\n1.25 \t2\n2\t-1e-3\n3\t7\n");
-    const char *ws = write_file("w.csv", "  x   y\n0 1\n  0.5\t\t2  \n1.25 2\n2 -1e-3\n3 7\n");
-    const char *spaced = write_file("sp.csv", "x , y\n 0 , 1\n0.5,  2\n1.25 ,2 \n2,-1e-3\n3,7\n");
+    const char *comma = tc_write_text("c.csv", "x,y\n0,1\n0.5,2\n1.25,2\n2,-1e-3\n3,7\n");
+    const char *semi = tc_write_text("s.csv", "x;y\n0;1\n0.5;2\n1.25;2\n2;-1e-3\n3;7\n");
+    const char *tab = tc_write_text("t.csv", "x\ty\n0\t1\n0.5\t 2\n1.25 \t2\n2\t-1e-3\n3\t7\n");
+    const char *ws = tc_write_text("w.csv", "  x   y\n0 1\n  0.5\t\t2  \n1.25 2\n2 -1e-3\n3 7\n");
+    const char *spaced = tc_write_text("sp.csv", "x , y\n 0 , 1\n0.5,  2\n1.25 ,2 \n2,-1e-3\n3,7\n");
     const char *crlf =
-        write_file("crlf.csv", "x,y\r\n0,1\r\n0.5,2\r\n1.25,2\r\n2,-1e-3\r\n3,7\r\n");
+        tc_write_text("crlf.csv", "x,y\r\n0,1\r\n0.5,2\r\n1.25,2\r\n2,-1e-3\r\n3,7\r\n");
     const char *comm =
-        write_file("comm.csv", "# made by hand\nx,y\n\n0,1\n0.5,2\n# mid\n1.25,2\n2,-1e-3\n3,7");
-    const char *bom = write_file("bom.csv", "\xEF\xBB\xBFx,y\n0,1\n0.5,2\n1.25,2\n2,-1e-3\n3,7\n");
-    const char *plus = write_file("plus.csv", "x,y\n+0,1.0\n.5,2e0\n1.25,0.2E1\n2,-.001\n3,7.\n");
-    result ref;
-    RUN(&ref, "fit", "--functional", comma);
+        tc_write_text("comm.csv", "# made by hand\nx,y\n\n0,1\n0.5,2\n# mid\n1.25,2\n2,-1e-3\n3,7");
+    const char *bom = tc_write_text("bom.csv", "\xEF\xBB\xBFx,y\n0,1\n0.5,2\n1.25,2\n2,-1e-3\n3,7\n");
+    const char *plus = tc_write_text("plus.csv", "x,y\n+0,1.0\n.5,2e0\n1.25,0.2E1\n2,-.001\n3,7.\n");
+    tc_result ref;
+    TC_RUN(&ref, "fit", "--functional", comma);
     assert_int_equal(ref.status, 0);
     assert_true(strncmp(ref.out, "x,y,d1_y\n0,1,", 13) == 0);
     const char *others[] = {semi, tab, ws, spaced, crlf, comm, bom, plus};
     for (size_t k = 0; k < sizeof others / sizeof others[0]; k++) {
-        result r;
-        RUN(&r, "fit", "--functional", others[k]);
+        tc_result r;
+        TC_RUN(&r, "fit", "--functional", others[k]);
         if (r.status != 0 || strcmp(r.out, ref.out) != 0)
             print_error("input %s: status %d, err '%s', out '%s'\n", others[k], r.status, r.err,
                         r.out);
         assert_int_equal(r.status, 0);
         assert_string_equal(r.out, ref.out);
-        result_free(&r);
+        tc_free(&r);
     }
     /* Standard input, named '-' or not named at all. */
-    result r;
-    RUN_IN(&r, comma, "fit", "--functional", "-");
+    tc_result r;
+    TC_RUN_IN(&r, comma, "fit", "--functional", "-");
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out, ref.out);
-    result_free(&r);
-    RUN_IN(&r, comma, "fit", "--functional");
+    tc_free(&r);
+    TC_RUN_IN(&r, comma, "fit", "--functional");
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out, ref.out);
-    result_free(&r);
+    tc_free(&r);
     /* Errors on standard input name <stdin>. */
-    const char *bad = write_file("bad_stdin.csv", "0,1\n1,2\n2,zz\n");
-    RUN_IN(&r, bad, "fit", "--functional");
+    const char *bad = tc_write_text("bad_stdin.csv", "0,1\n1,2\n2,zz\n");
+    TC_RUN_IN(&r, bad, "fit", "--functional");
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, "l1spline: <stdin>:3:2: not a number: 'zz'\n");
-    result_free(&r);
+    tc_free(&r);
 
     /* Without a header: default names; quoted names with separators. */
-    const char *nohead = write_file("nohead.csv", "0,1,5\n1,2,6\n2,0,7\n");
-    RUN(&r, "fit", "--functional", nohead);
+    const char *nohead = tc_write_text("nohead.csv", "0,1,5\n1,2,6\n2,0,7\n");
+    TC_RUN(&r, "fit", "--functional", nohead);
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "x,y1,y2,d1_y1,d1_y2\n", 20) == 0);
-    result_free(&r);
-    const char *quoted = write_file("quoted.csv", "\"t, s\",\"say \"\"hi\"\"\"\n0,1\n1,2\n2,0\n");
-    RUN(&r, "fit", "--functional", quoted);
+    tc_free(&r);
+    const char *quoted = tc_write_text("quoted.csv", "\"t, s\",\"say \"\"hi\"\"\"\n0,1\n1,2\n2,0\n");
+    TC_RUN(&r, "fit", "--functional", quoted);
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "\"t, s\",\"say \"\"hi\"\"\",\"d1_say \"\"hi\"\"\"\n", 36) == 0);
-    result_free(&r);
-    result_free(&ref);
+    tc_free(&r);
+    tc_free(&ref);
 }
 
 /* Closed functional data: the period row repeats the first derivatives. */
@@ -742,8 +594,8 @@ static void test_closed_functional(void **state)
     for (int i = 0; i < 5; i++)
         rows[2 * i] = x[i], rows[2 * i + 1] = y[i];
     const char *in = write_numbers("closed.csv", NULL, ",", 5, 2, rows);
-    result r;
-    RUN(&r, "fit", "--functional", "--closed", "--order", "2", in);
+    tc_result r;
+    TC_RUN(&r, "fit", "--functional", "--closed", "--order", "2", in);
     assert_int_equal(r.status, 0);
     table t;
     parse_output(r.out, &t);
@@ -755,10 +607,10 @@ static void test_closed_functional(void **state)
     assert_int_equal(l1s_fit_functional(5, 1, x, y, &o, deriv, NULL), L1S_OK);
     for (int i = 0; i < 5; i++)
         for (int j = 1; j <= 2; j++)
-            assert_true(same_bits(t.v[i * 4 + 1 + j], deriv[(j - 1) * 5 + i]));
-    assert_true(same_bits(t.v[4 * 4 + 2], t.v[2])); /* periodic: D^1 at the end = at the start */
+            assert_true(tc_same_bits(t.v[i * 4 + 1 + j], deriv[(j - 1) * 5 + i]));
+    assert_true(tc_same_bits(t.v[4 * 4 + 2], t.v[2])); /* periodic: D^1 at the end = at the start */
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* ---- sample ---- */
@@ -768,9 +620,9 @@ static void test_sample(void **state)
     (void)state;
     /* Points on a line: the L1 spline reproduces it, so uniform samples in
      * the (chordal) parameter are uniform along the line. */
-    const char *line = write_file("line.csv", "0,0\n1,2\n2,4\n3,6\n5,10\n");
-    result r;
-    RUN(&r, "sample", "--count", "6", "--derivs", "1", "--curvature", line);
+    const char *line = tc_write_text("line.csv", "0,0\n1,2\n2,4\n3,6\n5,10\n");
+    tc_result r;
+    TC_RUN(&r, "sample", "--count", "6", "--derivs", "1", "--curvature", line);
     assert_int_equal(r.status, 0);
     table t;
     parse_output(r.out, &t);
@@ -787,66 +639,66 @@ static void test_sample(void **state)
         assert_true(fabs(row[5]) < 1e-9);
     }
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
     /* ... and in arc length, the same. */
-    RUN(&r, "sample", "--count", "6", "--by", "arclength", line);
+    TC_RUN(&r, "sample", "--count", "6", "--by", "arclength", line);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
     for (size_t k = 0; k < 6; k++)
         assert_true(fabs(t.v[k * 3 + 1] - (double)k) < 1e-9);
     table_free(&t);
-    result_free(&r);
-    RUN(&r, "sample", "--step", "1.5", "--by", "arclength", line);
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--step", "1.5", "--by", "arclength", line);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
     assert_int_equal(t.rows, (size_t)floor(len / 1.5) + 1);
     for (size_t k = 0; k < t.rows; k++)
         assert_true(fabs(t.v[k * 3 + 1] - 1.5 * (double)k / sqrt(5.0)) < 1e-9);
     table_free(&t);
-    result_free(&r);
+    tc_free(&r);
 
     /* Functional data: --step from the start, every S; --at: given x. */
-    const char *f = write_file("f.csv", "x,y\n0,0\n1,1\n2,4\n3,9\n");
-    RUN(&r, "sample", "--functional", "--step", "0.5", f);
+    const char *f = tc_write_text("f.csv", "x,y\n0,0\n1,1\n2,4\n3,9\n");
+    TC_RUN(&r, "sample", "--functional", "--step", "0.5", f);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
     assert_string_equal(t.header, "x,y");
     assert_int_equal(t.rows, 7);
     for (size_t k = 0; k < 7; k++)
-        assert_true(same_bits(t.v[k * 2], 0.5 * (double)k));
+        assert_true(tc_same_bits(t.v[k * 2], 0.5 * (double)k));
     for (size_t k = 0; k < 7; k += 2) /* an interpolant: the data at the knots */
         assert_true(fabs(t.v[k * 2 + 1] - (double)(k * k) / 4) < 1e-12);
     table_free(&t);
-    result_free(&r);
-    const char *at = write_file("at.txt", "# x values\n0.25\n\n3\n");
-    RUN(&r, "sample", "--functional", "--at", at, f);
+    tc_free(&r);
+    const char *at = tc_write_text("at.txt", "# x values\n0.25\n\n3\n");
+    TC_RUN(&r, "sample", "--functional", "--at", at, f);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
     assert_int_equal(t.rows, 2);
-    assert_true(same_bits(t.v[0], 0.25));
-    assert_true(same_bits(t.v[2], 3));
+    assert_true(tc_same_bits(t.v[0], 0.25));
+    assert_true(tc_same_bits(t.v[2], 3));
     assert_true(fabs(t.v[3] - 9) < 1e-12);
     table_free(&t);
-    result_free(&r);
-    const char *far = write_file("far.txt", "1\n99\n");
-    RUN(&r, "sample", "--functional", "--at", far, "-o", path_of("sample_out.csv"), f);
+    tc_free(&r);
+    const char *far = tc_write_text("far.txt", "1\n99\n");
+    TC_RUN(&r, "sample", "--functional", "--at", far, "-o", tc_path("sample_out.csv"), f);
     char want[1024];
     snprintf(want, sizeof want,
              "l1spline: %s:2:1: parameter 99 outside the curve's domain [0, 3]\n", far);
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, want);
-    assert_false(exists(path_of("sample_out.csv")));
-    result_free(&r);
+    assert_false(tc_exists(tc_path("sample_out.csv")));
+    tc_free(&r);
     /* Fit errors are reported the same way as by fit. */
-    const char *dup = write_file("sdup.csv", "0,0\n1,1\n1,1\n");
-    RUN(&r, "sample", "--count", "3", dup);
+    const char *dup = tc_write_text("sdup.csv", "0,0\n1,1\n1,1\n");
+    TC_RUN(&r, "sample", "--count", "3", dup);
     snprintf(want, sizeof want,
              "l1spline: %s:3:1: duplicate point: equal to the previous point on line 2 (use "
              "--drop-duplicates to drop it)\n",
              dup);
     assert_int_equal(r.status, 2);
     assert_string_equal(r.err, want);
-    result_free(&r);
+    tc_free(&r);
 }
 
 /* ---- the other commands ---- */
@@ -854,33 +706,33 @@ static void test_sample(void **state)
 static void test_help_version_info_demo(void **state)
 {
     (void)state;
-    result r;
-    RUN(&r, "--version");
+    tc_result r;
+    TC_RUN(&r, "--version");
     assert_int_equal(r.status, 0);
     char want[128];
     snprintf(want, sizeof want, "(library %s)\n", l1s_version_string());
     assert_true(strncmp(r.out, "l1spline ", 9) == 0);
     assert_non_null(strstr(r.out, want));
-    result_free(&r);
+    tc_free(&r);
     static const char *const cmds[] = {"fit", "sample", "plot", "demo", "info"};
-    RUN(&r, "--help");
+    TC_RUN(&r, "--help");
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "Usage: l1spline", 15) == 0);
     assert_non_null(strstr(r.out, "Example"));
-    result_free(&r);
+    tc_free(&r);
     for (size_t k = 0; k < 5; k++) {
-        RUN(&r, cmds[k], "--help");
+        TC_RUN(&r, cmds[k], "--help");
         assert_int_equal(r.status, 0);
         assert_non_null(strstr(r.out, "Usage: l1spline"));
         assert_non_null(strstr(r.out, "Example"));
         assert_string_equal(r.err, "");
-        result_free(&r);
+        tc_free(&r);
     }
-    RUN(&r, "info");
+    TC_RUN(&r, "info");
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "engines: serial"));
     assert_non_null(strstr(r.out, "default threads: "));
-    result_free(&r);
+    tc_free(&r);
     /* The demo itself: test_cli_demo.c. */
 }
 
@@ -894,5 +746,5 @@ int main(void)
         cmocka_unit_test(test_formats),         cmocka_unit_test(test_closed_functional),
         cmocka_unit_test(test_sample),          cmocka_unit_test(test_help_version_info_demo),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }
