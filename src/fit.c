@@ -53,7 +53,7 @@ static l1s_status fail(l1s_report *r, l1s_status st, size_t index, size_t column
     return st;
 }
 
-static int rows_equal(const double *a, const double *b, size_t d)
+int l1s_points_equal(const double *a, const double *b, size_t d)
 {
     for (size_t c = 0; c < d; c++)
         if (a[c] != b[c])
@@ -61,36 +61,42 @@ static int rows_equal(const double *a, const double *b, size_t d)
     return 1;
 }
 
-/* Common checks of sizes and options; copies the options (defaults if NULL,
- * and for fields an older caller's struct does not have). */
+l1s_status l1s_options_read(const l1s_options *in, l1s_options *out)
+{
+    l1s_options_init(out);
+    if (in) {
+        size_t size = in->struct_size;
+        if (size == 0 || size > sizeof *out)
+            size = sizeof *out;
+        memcpy(out, in, size);
+        out->struct_size = sizeof *out;
+    }
+    if (out->order < 1 || out->order > L1S_MAX_ORDER)
+        return L1S_ERR_ORDER;
+    if (out->frame != L1S_FRAME_LOCAL && out->frame != L1S_FRAME_AXES)
+        return L1S_ERR_ARG;
+    if (out->method < L1S_METHOD_LOCAL || out->method > L1S_METHOD_GLOBAL_TWO_STEP)
+        return L1S_ERR_ARG;
+    if (out->method != L1S_METHOD_LOCAL &&
+        out->order != (out->method == L1S_METHOD_GLOBAL_C1 ? 1 : 2))
+        return L1S_ERR_ORDER;
+    if (out->engine < L1S_ENGINE_AUTO || out->engine > L1S_ENGINE_PIPELINE || out->threads < 0)
+        return L1S_ERR_ARG;
+    return L1S_OK;
+}
+
+/* Common checks of sizes and options (copied as l1s_options_read reads them). */
 static l1s_status check_common(size_t n, size_t d, const double *values,
                                const l1s_options *options, l1s_report *r, prep *p)
 {
     memset(p, 0, sizeof *p);
-    l1s_options_init(&p->opt);
-    if (options) {
-        size_t size = options->struct_size;
-        if (size == 0 || size > sizeof p->opt)
-            size = sizeof p->opt;
-        memcpy(&p->opt, options, size);
-        p->opt.struct_size = sizeof p->opt;
-    }
+    l1s_status st = l1s_options_read(options, &p->opt);
     if (!values)
         return fail(r, L1S_ERR_NULL, 0, 0);
     if (d == 0)
         return fail(r, L1S_ERR_DIM, 0, 0);
-    if (p->opt.order < 1 || p->opt.order > L1S_MAX_ORDER)
-        return fail(r, L1S_ERR_ORDER, 0, 0);
-    if (p->opt.frame != L1S_FRAME_LOCAL && p->opt.frame != L1S_FRAME_AXES)
-        return fail(r, L1S_ERR_ARG, 0, 0);
-    if (p->opt.method < L1S_METHOD_LOCAL || p->opt.method > L1S_METHOD_GLOBAL_TWO_STEP)
-        return fail(r, L1S_ERR_ARG, 0, 0);
-    if (p->opt.method != L1S_METHOD_LOCAL &&
-        p->opt.order != (p->opt.method == L1S_METHOD_GLOBAL_C1 ? 1 : 2))
-        return fail(r, L1S_ERR_ORDER, 0, 0);
-    if (p->opt.engine < L1S_ENGINE_AUTO || p->opt.engine > L1S_ENGINE_PIPELINE ||
-        p->opt.threads < 0)
-        return fail(r, L1S_ERR_ARG, 0, 0);
+    if (st != L1S_OK)
+        return fail(r, st, 0, 0);
     if (n < 2)
         return fail(r, L1S_ERR_TOO_FEW, n, 0);
     /* Output: (K + 1) blocks of n x d doubles must be addressable. */
@@ -170,7 +176,7 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
         /* Chordal parameters need distinct consecutive points (du = 0). */
         size_t dups = 0;
         for (size_t i = 1; i < n; i++)
-            if (rows_equal(points + i * d, points + (i - 1) * d, d)) {
+            if (l1s_points_equal(points + i * d, points + (i - 1) * d, d)) {
                 if (!p->opt.drop_duplicates)
                     return fail(r, L1S_ERR_DUPLICATE, i, 0);
                 dups++;
@@ -189,7 +195,7 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
         size_t k = 0;
         for (size_t i = 0; i < n; i++) {
             const double *pi = points + i * d;
-            if (i > 0 && rows_equal(pi, pi - d, d))
+            if (i > 0 && l1s_points_equal(pi, pi - d, d))
                 continue;
             if (cp)
                 memcpy(cp + k * d, pi, d * sizeof(double));
@@ -211,7 +217,7 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     size_t knots = m;
     double period_end = u[m - 1];
     if (p->opt.closed) {
-        if (rows_equal(pts + (m - 1) * d, pts, d)) {
+        if (l1s_points_equal(pts + (m - 1) * d, pts, d)) {
             knots = m - 1; /* the closing repeat */
         } else if (chordal) {
             period_end = u[m - 1] + l1s_chord(pts + (m - 1) * d, pts, d);

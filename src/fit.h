@@ -8,6 +8,15 @@
 
 #include "l1spline/l1spline.h"
 
+/* Copies the caller's options as the library reads them: defaults for NULL
+ * and for the fields beyond in->struct_size. Then checks their ranges:
+ * L1S_OK, L1S_ERR_ORDER (also a global method with the wrong order) or
+ * L1S_ERR_ARG. *out is filled in every case. */
+l1s_status l1s_options_read(const l1s_options *in, l1s_options *out);
+
+/* Exact equality of two points of R^d (duplicates, closing repeats). */
+int l1s_points_equal(const double *a, const double *b, size_t d);
+
 /* Hermite data of a fit: D^0..D^K at the knots. */
 typedef struct l1s_hermite_data {
     size_t knots;      /* distinct knots m (closed: without the closing

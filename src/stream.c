@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fit.h"
 #include "kernel.h"
 
 struct l1s_stream {
@@ -69,18 +70,10 @@ L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d, const l1s_optio
         return L1S_ERR_DIM;
     /* The options as l1s_fit_curve reads them (older, shorter structs too). */
     l1s_options opt;
-    l1s_options_init(&opt);
-    if (options) {
-        size_t size = options->struct_size;
-        if (size == 0 || size > sizeof opt)
-            size = sizeof opt;
-        memcpy(&opt, options, size);
-    }
-    if (opt.order < 1 || opt.order > L1S_MAX_ORDER)
-        return L1S_ERR_ORDER;
-    if ((opt.frame != L1S_FRAME_LOCAL && opt.frame != L1S_FRAME_AXES) || opt.closed ||
-        opt.engine < L1S_ENGINE_AUTO || opt.engine > L1S_ENGINE_PIPELINE || opt.threads < 0 ||
-        opt.method != L1S_METHOD_LOCAL)
+    l1s_status st = l1s_options_read(options, &opt);
+    if (st != L1S_OK)
+        return st;
+    if (opt.closed || opt.method != L1S_METHOD_LOCAL)
         return L1S_ERR_ARG;
     size_t rows = 16;
     while (rows < 2 * (size_t)opt.order + 8)
@@ -211,14 +204,6 @@ static l1s_status advance(l1s_stream *s, int complete)
     return L1S_OK;
 }
 
-static int rows_equal(const double *a, const double *b, size_t d)
-{
-    for (size_t c = 0; c < d; c++)
-        if (a[c] != b[c])
-            return 0;
-    return 1;
-}
-
 /* Checks and stores one input point as knot done[0], or drops it. */
 static l1s_status accept(l1s_stream *s, const double *p)
 {
@@ -229,7 +214,7 @@ static l1s_status accept(l1s_stream *s, const double *p)
     double u = 0;
     if (m > 0) {
         const double *prev = ring_row(s, 0, m - 1);
-        if (rows_equal(prev, p, d)) {
+        if (l1s_points_equal(prev, p, d)) {
             if (!s->drop_duplicates)
                 return fail(s, L1S_ERR_DUPLICATE, index);
             s->pushed++;
