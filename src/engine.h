@@ -30,6 +30,17 @@ typedef l1s_status (*l1s_task_fn)(void *ctx, int stage, size_t lo, size_t hi, in
 l1s_status l1s_pipeline_run(const l1s_seq *s, int stages, size_t chunk, int threads, int pin,
                             l1s_task_fn fn, void *ctx);
 
+/* Chunks of rows: chunk c holds rows [c chunk, l1s_chunk_end(n, chunk, c)). */
+static inline size_t l1s_chunk_count(size_t n, size_t chunk)
+{
+    return n / chunk + (n % chunk != 0);
+}
+static inline size_t l1s_chunk_end(size_t n, size_t chunk, size_t c)
+{
+    size_t lo = c * chunk;
+    return n - lo > chunk ? lo + chunk : n;
+}
+
 /* Defaults, set from the tuning sweeps of the benchmarks (README). */
 #define L1S_DEFAULT_CHUNK 4096
 

@@ -46,25 +46,10 @@ static void sync_acquire(void)
 #define sync_acquire() ((void)0)
 #endif
 
-typedef struct range {
-    size_t lo, hi;
-} range;
-
-static size_t chunk_count(size_t n, size_t chunk)
-{
-    return n / chunk + (n % chunk != 0);
-}
-
-static range chunk_rows(size_t n, size_t chunk, size_t c)
-{
-    size_t lo = c * chunk;
-    return (range){lo, n - lo > chunk ? lo + chunk : n};
-}
-
 static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, double *deriv,
                                  int team, size_t chunk, double *work, size_t wsize)
 {
-    size_t n = s->n, block = n * s->d, nc = chunk_count(n, chunk);
+    size_t n = s->n, block = n * s->d, nc = l1s_chunk_count(n, chunk);
     sync_release();
 #pragma omp parallel num_threads(team) if (team > 1)
     {
@@ -77,8 +62,7 @@ static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, d
              * length of the piece walk). */
 #pragma omp for schedule(dynamic) nowait
             for (size_t c = 0; c < nc; c++) {
-                range r = chunk_rows(n, chunk, c);
-                l1s_order_step(s, in, out, r.lo, r.hi, w);
+                l1s_order_step(s, in, out, c * chunk, l1s_chunk_end(n, chunk, c), w);
             }
             /* Order j + 1 reads rows of order j from every chunk. */
             sync_release();
@@ -104,7 +88,7 @@ l1s_status l1s_engine_batch(const l1s_seq *s, int order, const double *p, double
         chunk = 1;
     if (chunk > n)
         chunk = n;
-    size_t nc = chunk_count(n, chunk);
+    size_t nc = l1s_chunk_count(n, chunk);
     int team = threads < 1 ? 1 : threads;
     if ((size_t)team > nc)
         team = (int)nc;

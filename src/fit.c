@@ -44,15 +44,6 @@ static void prep_free(prep *p)
     free(p->owned_u);
 }
 
-static l1s_status fail(l1s_report *r, l1s_status st, size_t index, size_t column)
-{
-    if (r) {
-        r->index = index;
-        r->column = column;
-    }
-    return st;
-}
-
 int l1s_points_equal(const double *a, const double *b, size_t d)
 {
     for (size_t c = 0; c < d; c++)
@@ -92,21 +83,21 @@ static l1s_status check_common(size_t n, size_t d, const double *values,
     memset(p, 0, sizeof *p);
     l1s_status st = l1s_options_read(options, &p->opt);
     if (!values)
-        return fail(r, L1S_ERR_NULL, 0, 0);
+        return l1s_fail(r, L1S_ERR_NULL, 0, 0);
     if (d == 0)
-        return fail(r, L1S_ERR_DIM, 0, 0);
+        return l1s_fail(r, L1S_ERR_DIM, 0, 0);
     if (st != L1S_OK)
-        return fail(r, st, 0, 0);
+        return l1s_fail(r, st, 0, 0);
     if (n < 2)
-        return fail(r, L1S_ERR_TOO_FEW, n, 0);
+        return l1s_fail(r, L1S_ERR_TOO_FEW, n, 0);
     /* Output: (K + 1) blocks of n x d doubles must be addressable. */
     size_t k1 = (size_t)p->opt.order + 1;
     if (d > SIZE_MAX / n || n * d > SIZE_MAX / k1 / sizeof(double))
-        return fail(r, L1S_ERR_OVERFLOW, 0, 0);
+        return l1s_fail(r, L1S_ERR_OVERFLOW, 0, 0);
     for (size_t i = 0; i < n; i++)
         for (size_t c = 0; c < d; c++)
             if (!isfinite(values[i * d + c]))
-                return fail(r, L1S_ERR_NOT_FINITE, i, c);
+                return l1s_fail(r, L1S_ERR_NOT_FINITE, i, c);
     return L1S_OK;
 }
 
@@ -114,9 +105,9 @@ static l1s_status check_params(size_t n, const double *u, l1s_report *r)
 {
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(u[i]))
-            return fail(r, L1S_ERR_NOT_FINITE, i, 0);
+            return l1s_fail(r, L1S_ERR_NOT_FINITE, i, 0);
         if (i > 0 && !(u[i] > u[i - 1]))
-            return fail(r, L1S_ERR_NOT_INCREASING, i, 0);
+            return l1s_fail(r, L1S_ERR_NOT_INCREASING, i, 0);
     }
     return L1S_OK;
 }
@@ -128,17 +119,17 @@ static l1s_status prepare_functional(size_t n, size_t m, const double *x, const 
     if (st != L1S_OK)
         return st;
     if (!x)
-        return fail(r, L1S_ERR_NULL, 0, 0);
+        return l1s_fail(r, L1S_ERR_NULL, 0, 0);
     if ((st = check_params(n, x, r)) != L1S_OK)
         return st;
     size_t knots = n;
     if (p->opt.closed) {
         /* GSL-style periodic data: the last row is the first, one period on. */
         if (n < 3)
-            return fail(r, L1S_ERR_TOO_FEW, n, 0);
+            return l1s_fail(r, L1S_ERR_TOO_FEW, n, 0);
         for (size_t c = 0; c < m; c++)
             if (y[(n - 1) * m + c] != y[c])
-                return fail(r, L1S_ERR_PERIOD, n - 1, c);
+                return l1s_fail(r, L1S_ERR_PERIOD, n - 1, c);
         knots = n - 1;
     }
     p->pts = y;
@@ -153,9 +144,9 @@ static l1s_status prepare_functional(size_t n, size_t m, const double *x, const 
 static l1s_status check_step(double u0, double u1, size_t index, l1s_report *r)
 {
     if (!isfinite(u1))
-        return fail(r, L1S_ERR_NOT_FINITE, index, 0);
+        return l1s_fail(r, L1S_ERR_NOT_FINITE, index, 0);
     if (!(u1 > u0))
-        return fail(r, L1S_ERR_NOT_INCREASING, index, 0);
+        return l1s_fail(r, L1S_ERR_NOT_INCREASING, index, 0);
     return L1S_OK;
 }
 
@@ -178,17 +169,17 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
         for (size_t i = 1; i < n; i++)
             if (l1s_points_equal(points + i * d, points + (i - 1) * d, d)) {
                 if (!p->opt.drop_duplicates)
-                    return fail(r, L1S_ERR_DUPLICATE, i, 0);
+                    return l1s_fail(r, L1S_ERR_DUPLICATE, i, 0);
                 dups++;
             }
         m = n - dups;
         if (m < 2)
-            return fail(r, L1S_ERR_TOO_FEW, m, 0);
+            return l1s_fail(r, L1S_ERR_TOO_FEW, m, 0);
         double *cp = NULL;
         if (dups && !(cp = p->owned_pts = malloc(m * d * sizeof(double))))
-            return fail(r, L1S_ERR_NOMEM, 0, 0);
+            return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
         if (!u_buf && !(u_buf = p->owned_u = malloc(m * sizeof(double))))
-            return fail(r, L1S_ERR_NOMEM, 0, 0);
+            return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
         if (r)
             r->dropped = dups;
         /* Parameters over the kept points; errors name the input row. */
@@ -225,10 +216,10 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
                 return st;
         } else {
             /* Caller's parameters: the closing repeat carries the period. */
-            return fail(r, L1S_ERR_PERIOD, n - 1, 0);
+            return l1s_fail(r, L1S_ERR_PERIOD, n - 1, 0);
         }
         if (knots < 2)
-            return fail(r, L1S_ERR_TOO_FEW, knots, 0);
+            return l1s_fail(r, L1S_ERR_TOO_FEW, knots, 0);
     }
     p->pts = pts;
     p->rows = m;
@@ -261,7 +252,7 @@ static l1s_status run_engine(const prep *p, double *deriv, l1s_report *r)
     size_t cells = s->n * s->d, total = (size_t)order * cells;
     for (size_t k = 0; k < total; k++)
         if (!isfinite(deriv[k]))
-            return fail(r, L1S_ERR_NOT_FINITE, (k % cells) / s->d, k % s->d);
+            return l1s_fail(r, L1S_ERR_NOT_FINITE, (k % cells) / s->d, k % s->d);
     return L1S_OK;
 }
 
@@ -302,7 +293,7 @@ l1s_status l1s_fit_functional(size_t n, size_t m, const double *x, const double 
     report_init(report);
     l1s_status st = prepare_functional(n, m, x, y, options, report, &p);
     if (st == L1S_OK && !deriv)
-        st = fail(report, L1S_ERR_NULL, 0, 0);
+        st = l1s_fail(report, L1S_ERR_NULL, 0, 0);
     if (st == L1S_OK && (st = run_engine(&p, deriv, report)) == L1S_OK) {
         spread_repeat(&p, deriv);
         report_ok(report, p.rows);
@@ -319,7 +310,7 @@ l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const double 
     report_init(report);
     l1s_status st = prepare_curve(n, d, points, u, options, report, u_out, &p);
     if (st == L1S_OK && !deriv)
-        st = fail(report, L1S_ERR_NULL, 0, 0);
+        st = l1s_fail(report, L1S_ERR_NULL, 0, 0);
     if (st == L1S_OK && (st = run_engine(&p, deriv, report)) == L1S_OK) {
         spread_repeat(&p, deriv);
         report_ok(report, p.rows);
@@ -335,7 +326,7 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
     prep p;
     report_init(report);
     if (!out)
-        return fail(report, L1S_ERR_NULL, 0, 0);
+        return l1s_fail(report, L1S_ERR_NULL, 0, 0);
     memset(out, 0, sizeof *out);
     l1s_status st = functional ? prepare_functional(n, d, params, values, options, report, &p)
                                : prepare_curve(n, d, values, params, options, report, NULL, &p);
@@ -347,7 +338,7 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
     double *u = malloc(m * sizeof(double));
     double *D = malloc(k1 * m * d * sizeof(double));
     if (!u || !D) {
-        st = fail(report, L1S_ERR_NOMEM, 0, 0);
+        st = l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
     } else {
         memcpy(u, p.seq.u, m * sizeof(double));
         memcpy(D, p.pts, m * d * sizeof(double));

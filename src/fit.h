@@ -8,6 +8,17 @@
 
 #include "l1spline/l1spline.h"
 
+/* Records the offending point (and column) in the report, if any, and
+ * returns st: every failure path of a fit goes through it. */
+static inline l1s_status l1s_fail(l1s_report *r, l1s_status st, size_t index, size_t column)
+{
+    if (r) {
+        r->index = index;
+        r->column = column;
+    }
+    return st;
+}
+
 /* Copies the caller's options as the library reads them: defaults for NULL
  * and for the fields beyond in->struct_size. Then checks their ranges:
  * L1S_OK, L1S_ERR_ORDER (also a global method with the wrong order) or

@@ -71,6 +71,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fit.h"
 #include "global.h"
 
 #ifdef L1S_HAVE_GLPK
@@ -88,14 +89,6 @@
 #define L1S_GLOBAL_DEFAULT_POINTS 8
 
 
-static l1s_status fail_at(l1s_report *r, l1s_status st, size_t index, size_t column)
-{
-    if (r) {
-        r->index = index;
-        r->column = column;
-    }
-    return st;
-}
 
 /* Checks that need no solver, so that the same errors come back with or
  * without GLPK; m receives the midpoint-rule points per interval. */
@@ -103,38 +96,38 @@ static l1s_status validate(const l1s_seq *s, const l1s_options *o, const double 
                            const double *deriv, l1s_report *r, int *m)
 {
     if (!s || !o || !p || !deriv || !s->u)
-        return fail_at(r, L1S_ERR_NULL, 0, 0);
+        return l1s_fail(r, L1S_ERR_NULL, 0, 0);
     if (o->method == L1S_METHOD_GLOBAL_C1) {
         if (o->order != 1)
-            return fail_at(r, L1S_ERR_ORDER, 0, 0);
+            return l1s_fail(r, L1S_ERR_ORDER, 0, 0);
     } else if (o->method == L1S_METHOD_GLOBAL_C2 || o->method == L1S_METHOD_GLOBAL_TWO_STEP) {
         if (o->order != 2)
-            return fail_at(r, L1S_ERR_ORDER, 0, 0);
+            return l1s_fail(r, L1S_ERR_ORDER, 0, 0);
     } else {
-        return fail_at(r, L1S_ERR_ARG, 0, 0);
+        return l1s_fail(r, L1S_ERR_ARG, 0, 0);
     }
     if (s->d == 0)
-        return fail_at(r, L1S_ERR_DIM, 0, 0);
+        return l1s_fail(r, L1S_ERR_DIM, 0, 0);
     if (s->n < 2)
-        return fail_at(r, L1S_ERR_TOO_FEW, s->n, 0);
+        return l1s_fail(r, L1S_ERR_TOO_FEW, s->n, 0);
     if (!(isfinite(o->eps) && o->eps >= 0) || !(isfinite(o->eps2) && o->eps2 >= 0) ||
         o->lp_points < 0)
-        return fail_at(r, L1S_ERR_ARG, 0, 0);
+        return l1s_fail(r, L1S_ERR_ARG, 0, 0);
     *m = o->lp_points > 0 ? o->lp_points : L1S_GLOBAL_DEFAULT_POINTS;
     for (size_t i = 0; i < s->n; i++) {
         if (!isfinite(s->u[i]))
-            return fail_at(r, L1S_ERR_NOT_FINITE, i, 0);
+            return l1s_fail(r, L1S_ERR_NOT_FINITE, i, 0);
         if (i > 0 && !(s->u[i] > s->u[i - 1]))
-            return fail_at(r, L1S_ERR_NOT_INCREASING, i, 0);
+            return l1s_fail(r, L1S_ERR_NOT_INCREASING, i, 0);
     }
     size_t n = s->n, d = s->d, nint = s->closed ? n : n - 1;
     double close = s->closed ? s->period - (s->u[n - 1] - s->u[0]) : 0;
     if (s->closed && !(isfinite(close) && close > 0))
-        return fail_at(r, L1S_ERR_PERIOD, n - 1, 0);
+        return l1s_fail(r, L1S_ERR_PERIOD, n - 1, 0);
     /* GLPK counts rows, columns and nonzeros in int: at most 10 nonzeros and
      * 2 residual columns per row, 4 unknown columns per knot. */
     if (nint > (size_t)INT_MAX / 16 / (size_t)*m || n > (size_t)INT_MAX / 8)
-        return fail_at(r, L1S_ERR_OVERFLOW, 0, 0);
+        return l1s_fail(r, L1S_ERR_OVERFLOW, 0, 0);
     /* A slope that overflows (finite points, tiny interval) would reach
      * GLPK as an infinite bound. */
     for (size_t i = 0; i < nint; i++) {
@@ -142,7 +135,7 @@ static l1s_status validate(const l1s_seq *s, const l1s_options *o, const double 
         double h = i + 1 < n ? s->u[i + 1] - s->u[i] : close;
         for (size_t c = 0; c < d; c++)
             if (!isfinite((p[b * d + c] - p[i * d + c]) / h))
-                return fail_at(r, L1S_ERR_NOT_FINITE, b, c);
+                return l1s_fail(r, L1S_ERR_NOT_FINITE, b, c);
     }
     return L1S_OK;
 }
@@ -480,7 +473,7 @@ static l1s_status solve_all(gctx *g, const l1s_options *o, const double *p, doub
         l1s_status st;
         if (o->method == L1S_METHOD_GLOBAL_C2) {
             if ((st = solve_problem(g, PROB_C2, o->eps, o->eps2)) != L1S_OK)
-                return fail_at(r, st, 0, c);
+                return l1s_fail(r, st, 0, c);
             for (size_t j = 0; j < n; j++) {
                 deriv[j * d + c] = scale * g->x[2 * j];
                 deriv[block + j * d + c] = scale * g->mscale[j] * g->x[2 * j + 1];
@@ -488,13 +481,13 @@ static l1s_status solve_all(gctx *g, const l1s_options *o, const double *p, doub
             continue;
         }
         if ((st = solve_problem(g, PROB_C1, o->eps, 0)) != L1S_OK)
-            return fail_at(r, st, 0, c);
+            return l1s_fail(r, st, 0, c);
         for (size_t j = 0; j < n; j++)
             deriv[j * d + c] = scale * g->x[j];
         if (o->method == L1S_METHOD_GLOBAL_TWO_STEP) {
             memcpy(g->tfix, g->x, n * sizeof(double));
             if ((st = solve_problem(g, PROB_M_ONLY, 0, o->eps2)) != L1S_OK)
-                return fail_at(r, st, 0, c);
+                return l1s_fail(r, st, 0, c);
             for (size_t j = 0; j < n; j++)
                 deriv[block + j * d + c] = scale * g->mscale[j] * g->x[j];
         }
@@ -597,7 +590,7 @@ l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const doub
     g->it_lim = simplex_it_lim;
     if ((st = gctx_init(g, s, m)) != L1S_OK) {
         gctx_free(g);
-        return fail_at(report, st, 0, 0);
+        return l1s_fail(report, st, 0, 0);
     }
     /* glp_init_env: 0 = created now (freed at the end), 1 = existed; else
      * GLPK cannot start (its own first call would abort). */
@@ -606,7 +599,7 @@ l1s_status l1s_global_fit_ctl(const l1s_seq *s, const l1s_options *o, const doub
         gctx_free(g);
         if (report)
             report->solver_status = L1S_GLOBAL_GLPK_ERROR;
-        return fail_at(report, L1S_ERR_NOMEM, 0, 0);
+        return l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
     }
     int old_out = glp_term_out(GLP_OFF);
     int glpk_failed = 0;

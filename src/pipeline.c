@@ -19,7 +19,6 @@
 #include "engine.h"
 #include "topology.h"
 
-
 /* A chunk's reads span at most chunk + 4 consecutive rows (cyclic), so at
  * most ceil((chunk + 4) / chunk) + 1 <= 6 chunks. */
 #define MAX_NEED 8
@@ -46,7 +45,7 @@ typedef struct pool {
 static int need_chunks(const pool *q, size_t c, size_t out[MAX_NEED])
 {
     size_t n = q->n, chunk = q->chunk;
-    size_t lo = c * chunk, hi = n - lo > chunk ? lo + chunk : n;
+    size_t lo = c * chunk, hi = l1s_chunk_end(n, chunk, c);
     size_t first, len; /* cyclic row interval [first, first + len) */
     if (q->closed) {
         len = hi - lo + 4;
@@ -71,7 +70,7 @@ static int need_chunks(const pool *q, size_t c, size_t out[MAX_NEED])
     int k = 0;
     size_t r = first, covered = 0;
     while (covered < len) {
-        size_t cc = r / chunk, end = n - cc * chunk > chunk ? (cc + 1) * chunk : n;
+        size_t cc = r / chunk, end = l1s_chunk_end(n, chunk, cc);
         int seen = 0;
         for (int i = 0; i < k; i++)
             seen |= out[i] == cc;
@@ -163,8 +162,7 @@ static void work_loop(pool *q, int index)
         pthread_mutex_unlock(&q->mu);
 
         int stage = (int)(id / q->nc) + 1;
-        size_t c = id % q->nc, lo = c * q->chunk;
-        size_t hi = q->n - lo > q->chunk ? lo + q->chunk : q->n;
+        size_t c = id % q->nc, lo = c * q->chunk, hi = l1s_chunk_end(q->n, q->chunk, c);
         l1s_status st = q->fn(q->ctx, stage, lo, hi, index);
 
         pthread_mutex_lock(&q->mu);
@@ -206,7 +204,7 @@ l1s_status l1s_pipeline_run(const l1s_seq *s, int stages, size_t chunk, int thre
     pool q = {0};
     q.n = s->n;
     q.chunk = chunk < 1 ? 1 : chunk > s->n ? s->n : chunk;
-    q.nc = q.n / q.chunk + (q.n % q.chunk != 0);
+    q.nc = l1s_chunk_count(q.n, q.chunk);
     q.closed = s->closed;
     q.stages = stages;
     q.fn = fn;

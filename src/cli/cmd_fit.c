@@ -180,6 +180,17 @@ static void stream_error(const where *w, size_t idx, const char *what_prev, cons
     cli_error_at(w->name, line_of(w, idx), 1, fmt, what_prev);
 }
 
+/* A stream that ended before its first data row. */
+static void no_data(const cli_reader *r, const char *name, int binary)
+{
+    if (binary)
+        cli_error("%s: no data: the input is empty", name);
+    else if (cli_reader_header_line(r))
+        cli_error_at(name, cli_reader_header_line(r) + 1, 1, "no data rows after the header");
+    else
+        cli_error_at(name, 1, 1, "no data: the input is empty");
+}
+
 static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_progress *prog)
 {
     cli_reader *r;
@@ -195,12 +206,7 @@ static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_prog
     streamer s = {.d = d, .order = o->order};
     double *last = NULL;
     if (d == 0) {
-        if (binary)
-            cli_error("%s: no data: the input is empty", name);
-        else if (cli_reader_header_line(r))
-            cli_error_at(name, cli_reader_header_line(r) + 1, 1, "no data rows after the header");
-        else
-            cli_error_at(name, 1, 1, "no data: the input is empty");
+        no_data(r, name, binary);
         rc = CLI_INPUT;
         goto end;
     }
@@ -266,12 +272,7 @@ static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_prog
     }
     if (ls == L1S_OK && pushed == 0) {
         cli_progress_cancel(prog);
-        if (binary)
-            cli_error("%s: no data: the input is empty", name);
-        else if (cli_reader_header_line(r))
-            cli_error_at(name, cli_reader_header_line(r) + 1, 1, "no data rows after the header");
-        else
-            cli_error_at(name, 1, 1, "no data: the input is empty");
+        no_data(r, name, binary);
         rc = CLI_INPUT;
         goto end;
     }
