@@ -877,6 +877,167 @@ class L1Curve(_Piecewise):
         bp = BPoly(self.c, self._breakpoints(), extrapolate=ext)
         return bp.derivative(self._nu) if self._nu else bp
 
+    # -- queries and export (l1spline.h, "Queries and export") -------------
+
+    def _query(self, what: str):
+        if self._nu:
+            raise ValueError(f"{what}() applies to the curve itself, not to a derivative view")
+        return self._curve
+
+    def solve(self, coord: int, value: float) -> "Roots":
+        """Every parameter where coordinate ``coord`` equals ``value`` (a
+        plane cut), in parameter order (``l1s_curve_solve``).
+
+        Exact root isolation on the Bernstein coefficients (no sampling),
+        polished to a few ulps of t. A tangent touch, a root of higher
+        multiplicity or a root at a knot is reported once; a run of the
+        curve lying on the value is one interval. Closed curves: roots in
+        ``[start, end)``; an interval through the seam ends past ``end``
+        and comes last.
+
+        Parameters
+        ----------
+        coord : int
+            The coordinate, 0 to d - 1.
+        value : float
+            The value it takes.
+
+        Returns
+        -------
+        Roots
+            ``t0``, ``t1`` (equal for a point) and ``interval`` (bool).
+
+        Examples
+        --------
+        >>> import numpy as np, l1spline
+        >>> c = l1spline.L1Curve(np.array([[0, 0], [1, 2], [2, 0], [3, 2.0]]), order=2)
+        >>> r = c.solve(1, 1.0)
+        >>> len(r.t0), bool(r.interval.any())
+        (3, False)
+        """
+        cv = self._query("solve")
+        k = operator.index(coord)
+        if not 0 <= k < cv.dim:
+            raise ValueError(f"coord = {k} is outside 0..{cv.dim - 1}")
+        t, interval = cv.solve(k, float(value))
+        return Roots(t[:, 0], t[:, 1], interval)
+
+    def integral(self, t0: float, t1: float) -> np.ndarray:
+        """The integral of every coordinate in t over [t0, t1]
+        (``l1s_curve_integral``), exact on the Bernstein coefficients.
+
+        t1 < t0 gives the negative. Open curves: both inside the domain
+        (else a ValueError); closed curves: any t, whole periods included.
+
+        Parameters
+        ----------
+        t0, t1 : float
+            The bounds.
+
+        Returns
+        -------
+        ndarray, shape (d,)
+
+        Examples
+        --------
+        >>> import numpy as np, l1spline
+        >>> c = l1spline.L1Curve(np.array([[0, 0], [1, 1], [2, 2], [3, 3.0]]))
+        >>> (c.integral(0.0, c.domain[1]) / c.domain[1]).round(12).tolist()  # a line: the mean
+        [1.5, 1.5]
+        """
+        return self._query("integral").integral(float(t0), float(t1))
+
+    def antiderivative(self) -> "L1Curve":
+        """The antiderivative in t of every coordinate, from the start, as a
+        new open curve of order K + 1 on the same knots
+        (``l1s_curve_antiderivative``; closed curves: one period, the start's
+        knot repeated at the end).
+
+        Returns
+        -------
+        L1Curve
+            ``a(t)`` is the integral from ``domain[0]`` to t; ``a(t, 1)``
+            is this curve.
+
+        Raises
+        ------
+        ValueError
+            K = :data:`MAX_ORDER` (the result's order would exceed it).
+        """
+        raw = self._query("antiderivative").antiderivative()
+        out = L1Curve.__new__(L1Curve)
+        out._curve = raw
+        out.points = raw.derivs(0)
+        out._init_extrapolate(None, False)
+        return out
+
+    def area(self) -> float:
+        """The signed area enclosed by a closed planar curve (d = 2),
+        counter-clockwise positive (``l1s_curve_area``), exact on products
+        of Bernstein polynomials.
+
+        Raises
+        ------
+        ValueError
+            An open curve, or d != 2.
+
+        Examples
+        --------
+        >>> import numpy as np, l1spline
+        >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
+        >>> round(l1spline.L1Curve(square, closed=True).area(), 6)  # the sides bulge out
+        1.366667
+        """
+        cv = self._query("area")
+        if not cv.closed or cv.dim != 2:
+            raise ValueError("area() needs a closed planar curve (closed=True, d = 2), "
+                             f"not {'a closed' if cv.closed else 'an open'} curve in R^{cv.dim}")
+        return cv.area()
+
+    def bezier(self, seg: int) -> np.ndarray:
+        """The 2K + 2 Bezier control points of segment ``seg``
+        (``l1s_curve_bezier``), for the segment's own parameter range
+        ``[u[seg], u[seg + 1]]`` (closed: the last segment ends at
+        ``domain[1]``).
+
+        Parameters
+        ----------
+        seg : int
+            0 to segments - 1 (segments: knots - 1 open, knots closed).
+
+        Returns
+        -------
+        ndarray, shape (2K + 2, d)
+        """
+        cv = self._query("bezier")
+        k = operator.index(seg)
+        segments = cv.knots if cv.closed else cv.knots - 1
+        if not 0 <= k < segments:
+            raise ValueError(f"seg = {k} is outside 0..{segments - 1}")
+        return cv.bezier(k)
+
+    def bspline(self) -> Tuple[np.ndarray, np.ndarray, int]:
+        """The whole curve as a clamped B-spline of degree 2K + 1
+        (``l1s_curve_bspline``): ``(t, c, k)`` as
+        :class:`scipy.interpolate.BSpline` takes them.
+
+        End knots repeated 2K + 2 times, interior knots K + 1 times (C^K);
+        ``c`` has shape (ncoef, d). The same curve: ``BSpline(t, c, k)``
+        agrees with it to rounding. Closed curves: the open B-spline over
+        one period, the closing segment included, its first control point
+        equal to its last.
+
+        Returns
+        -------
+        t : ndarray, shape (nknots,)
+        c : ndarray, shape (nknots - k - 1, d)
+        k : int
+            The degree 2K + 1.
+        """
+        cv = self._query("bspline")
+        knots, ctrl = cv.bspline()
+        return knots, ctrl, 2 * cv.order + 1
+
 
 def _scipy_bpoly():
     try:
@@ -884,6 +1045,23 @@ def _scipy_bpoly():
     except ImportError as exc:
         raise ImportError("to_scipy() needs SciPy (Debian: python3-scipy)") from exc
     return BPoly
+
+
+class Roots(NamedTuple):
+    """The solutions of :meth:`L1Curve.solve`, in parameter order.
+
+    Attributes
+    ----------
+    t0, t1 : ndarray of float64, shape (count,)
+        A root t0 == t1, or an interval [t0, t1] on which the coordinate
+        equals the value.
+    interval : ndarray of bool, shape (count,)
+        True for an interval.
+    """
+
+    t0: np.ndarray
+    t1: np.ndarray
+    interval: np.ndarray
 
 
 # ---------------------------------------------------------------------------

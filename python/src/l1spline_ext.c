@@ -657,6 +657,157 @@ static PyObject *curve_get_dropped(CurveObject *self, void *unused)
     return PyLong_FromSsize_t(self->dropped);
 }
 
+/* ---------------------------------------------------------------------- */
+/* Queries and export (l1spline.h, "Queries and export")                   */
+
+/* solve(coord, value) -> (t (count x 2: t0, t1), interval (count,) bool).
+ * A first call sizes the array, the second fills it; the curve does not
+ * change in between (it is immutable), so the counts agree. */
+static PyObject *curve_solve(CurveObject *self, PyObject *args)
+{
+    Py_ssize_t coord;
+    double value;
+    if (!PyArg_ParseTuple(args, "nd", &coord, &value))
+        return NULL;
+    if (coord < 0)
+        return raise_status(L1S_ERR_ARG, where_none());
+    size_t count = 0;
+    l1s_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_curve_solve(self->curve, (size_t)coord, value, 0, NULL, &count);
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK)
+        return raise_status(st, where_none());
+    l1s_root *roots = malloc((count ? count : 1) * sizeof *roots);
+    if (!roots)
+        return PyErr_NoMemory();
+    size_t got = 0;
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_curve_solve(self->curve, (size_t)coord, value, count, roots, &got);
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK || got != count) {
+        free(roots);
+        return st != L1S_OK
+                   ? raise_status(st, where_none())
+                   : PyErr_Format(PyExc_RuntimeError, "solve: %zu roots, then %zu", count, got);
+    }
+    npy_intp dt[2] = {(npy_intp)count, 2}, dk[1] = {(npy_intp)count};
+    PyArrayObject *t = (PyArrayObject *)PyArray_SimpleNew(2, dt, NPY_DOUBLE);
+    PyArrayObject *kind = t ? (PyArrayObject *)PyArray_SimpleNew(1, dk, NPY_BOOL) : NULL;
+    if (!kind) {
+        Py_XDECREF(t);
+        free(roots);
+        return NULL;
+    }
+    double *tv = PyArray_DATA(t);
+    npy_bool *kv = PyArray_DATA(kind);
+    for (size_t k = 0; k < count; k++) {
+        tv[2 * k] = roots[k].t0;
+        tv[2 * k + 1] = roots[k].t1;
+        kv[k] = roots[k].kind == L1S_ROOT_INTERVAL;
+    }
+    free(roots);
+    return Py_BuildValue("NN", t, kind);
+}
+
+/* integral(t0, t1) -> (d,). */
+static PyObject *curve_integral(CurveObject *self, PyObject *args)
+{
+    double t0, t1;
+    if (!PyArg_ParseTuple(args, "dd", &t0, &t1))
+        return NULL;
+    npy_intp dims[1] = {(npy_intp)l1s_curve_dim(self->curve)};
+    PyArrayObject *out = (PyArrayObject *)PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    if (!out)
+        return NULL;
+    l1s_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_curve_integral(self->curve, t0, t1, PyArray_DATA(out));
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK) {
+        Py_DECREF(out);
+        return raise_status(st, where_none());
+    }
+    return (PyObject *)out;
+}
+
+/* antiderivative() -> a new Curve of order K + 1. */
+static PyObject *curve_antiderivative(CurveObject *self, PyObject *noargs)
+{
+    (void)noargs;
+    l1s_curve *c = NULL;
+    l1s_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_curve_antiderivative(self->curve, &c);
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK)
+        return raise_status(st, where_none());
+    return wrap_curve(c, 0);
+}
+
+/* area() -> float. */
+static PyObject *curve_area(CurveObject *self, PyObject *noargs)
+{
+    (void)noargs;
+    double area = 0.0;
+    l1s_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_curve_area(self->curve, &area);
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK)
+        return raise_status(st, where_none());
+    return PyFloat_FromDouble(area);
+}
+
+/* bezier(seg) -> (2K + 2, d); a short call, the GIL stays held. */
+static PyObject *curve_bezier(CurveObject *self, PyObject *args)
+{
+    Py_ssize_t seg;
+    if (!PyArg_ParseTuple(args, "n", &seg))
+        return NULL;
+    if (seg < 0)
+        return raise_status(L1S_ERR_ARG, where_none());
+    npy_intp dims[2] = {2 * (npy_intp)l1s_curve_order(self->curve) + 2,
+                        (npy_intp)l1s_curve_dim(self->curve)};
+    PyArrayObject *out = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    if (!out)
+        return NULL;
+    l1s_status st = l1s_curve_bezier(self->curve, (size_t)seg, PyArray_DATA(out));
+    if (st != L1S_OK) {
+        Py_DECREF(out);
+        return raise_status(st, where_none());
+    }
+    return (PyObject *)out;
+}
+
+/* bspline() -> (knots (nknots,), ctrl (nctrl, d)). */
+static PyObject *curve_bspline(CurveObject *self, PyObject *noargs)
+{
+    (void)noargs;
+    size_t nknots = 0, nctrl = 0;
+    l1s_status st = l1s_curve_bspline(self->curve, NULL, &nknots, NULL, &nctrl);
+    if (st != L1S_OK)
+        return raise_status(st, where_none());
+    npy_intp dk[1] = {(npy_intp)nknots};
+    npy_intp dc[2] = {(npy_intp)nctrl, (npy_intp)l1s_curve_dim(self->curve)};
+    PyArrayObject *knots = (PyArrayObject *)PyArray_SimpleNew(1, dk, NPY_DOUBLE);
+    PyArrayObject *ctrl = knots ? (PyArrayObject *)PyArray_SimpleNew(2, dc, NPY_DOUBLE) : NULL;
+    if (!ctrl) {
+        Py_XDECREF(knots);
+        return NULL;
+    }
+    double *kv = PyArray_DATA(knots), *cv = PyArray_DATA(ctrl);
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_curve_bspline(self->curve, kv, &nknots, cv, &nctrl);
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK) {
+        Py_DECREF(knots);
+        Py_DECREF(ctrl);
+        return raise_status(st, where_none());
+    }
+    return Py_BuildValue("NN", knots, ctrl);
+}
+
 static PyMethodDef curve_methods[] = {
     {"params", (PyCFunction)curve_params, METH_NOARGS, "Knot parameters (read-only view)."},
     {"derivs", (PyCFunction)curve_derivs, METH_O, "D^j at the knots (read-only view, n x d)."},
@@ -666,6 +817,15 @@ static PyMethodDef curve_methods[] = {
     {"curvature", (PyCFunction)curve_curvature, METH_O, "curvature(t) -> (count,)."},
     {"length", (PyCFunction)curve_length, METH_VARARGS, "length(t0, t1) -> float."},
     {"sample", (PyCFunction)curve_sample, METH_VARARGS, "sample(count, by) -> (count,)."},
+    {"solve", (PyCFunction)curve_solve, METH_VARARGS,
+     "solve(coord, value) -> (t (count, 2), interval (count,))."},
+    {"integral", (PyCFunction)curve_integral, METH_VARARGS, "integral(t0, t1) -> (d,)."},
+    {"antiderivative", (PyCFunction)curve_antiderivative, METH_NOARGS,
+     "antiderivative() -> Curve of order K + 1."},
+    {"area", (PyCFunction)curve_area, METH_NOARGS, "area() -> float (closed, d = 2)."},
+    {"bezier", (PyCFunction)curve_bezier, METH_VARARGS, "bezier(seg) -> (2K + 2, d)."},
+    {"bspline", (PyCFunction)curve_bspline, METH_NOARGS,
+     "bspline() -> (knots (nknots,), ctrl (nctrl, d))."},
     {NULL, NULL, 0, NULL}};
 
 static PyGetSetDef curve_getset[] = {
