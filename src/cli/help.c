@@ -48,6 +48,8 @@ void cli_help_main(void)
     "                     it, its row repeats the first); functional: the last row\n"              \
     "                     must repeat the first, one period on\n"                                  \
     "  --frame local|axes parametric window frame (default local: rotation invariant)\n"           \
+    "  --param P          parametric steps: chordal (default; the distance between\n"              \
+    "                     points), centripetal (its square root) or uniform (1)\n"                 \
     "  --drop-duplicates  parametric: drop repeated consecutive points (note on stderr)\n"         \
     "  --threads N        worker threads (default: physical cores or OMP_NUM_THREADS)\n"           \
     "  --engine E         auto, serial, batch or pipeline (same results, to the bit)\n"            \

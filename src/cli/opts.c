@@ -150,6 +150,20 @@ static int set_frame(cli_opts *o, const cli_optdef *d, const char *val)
     return CLI_OK;
 }
 
+static int set_param(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    static const cli_choice params[] = {{"chordal", L1S_PARAM_CHORDAL},
+                                        {"centripetal", L1S_PARAM_CENTRIPETAL},
+                                        {"uniform", L1S_PARAM_UNIFORM},
+                                        {NULL, 0}};
+    int i = choose(d, params, val);
+    if (i < 0)
+        return CLI_INPUT;
+    o->param = (l1s_param)params[i].value;
+    o->param_set = 1;
+    return CLI_OK;
+}
+
 static int set_engine(cli_opts *o, const cli_optdef *d, const char *val)
 {
     static const cli_choice engines[] = {{"auto", L1S_ENGINE_AUTO},
@@ -341,7 +355,7 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
         FLAG("drop-duplicates", drop_duplicates, 1), VALUE("method", 0, set_method),               \
         VALUE("output", 'o', set_output),                                                          \
         {"input-format", 0, required_argument, set_format, offsetof(cli_opts, in_fmt), 0},         \
-        VALUE("dim", 0, set_dim)
+        VALUE("dim", 0, set_dim), VALUE("param", 0, set_param)
 
 #define OUT_FORMAT_OPT                                                                             \
     {                                                                                              \
@@ -410,6 +424,7 @@ void cli_opts_init(cli_opts *o, const char *command)
     o->command = command;
     o->order = strcmp(command, "demo") == 0 ? 2 : 1;
     o->frame = L1S_FRAME_LOCAL;
+    o->param = L1S_PARAM_CHORDAL;
     o->engine = L1S_ENGINE_AUTO;
     o->method = CLI_METHOD_LOCAL;
     o->by = L1S_BY_PARAM;
@@ -500,6 +515,10 @@ static int check(int cmd, cli_opts *o)
     }
     if (o->functional && o->frame_set) {
         cli_error("%s: --frame applies to parametric curves, not with --functional", o->command);
+        return CLI_INPUT;
+    }
+    if (o->functional && o->param_set) {
+        cli_error("%s: --param applies to parametric curves, not with --functional", o->command);
         return CLI_INPUT;
     }
     if (o->functional && o->drop_duplicates) {
@@ -603,6 +622,7 @@ void cli_lib_options(const cli_opts *o, l1s_options *lib)
     lib->order = o->order;
     lib->closed = o->closed;
     lib->frame = o->frame;
+    lib->param = o->param;
     lib->drop_duplicates = o->drop_duplicates;
     lib->engine = o->engine;
     lib->threads = o->threads;

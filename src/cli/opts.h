@@ -25,6 +25,8 @@ typedef struct cli_opts {
     int closed;
     l1s_frame frame;
     int frame_set;
+    l1s_param param; /* --param: parametric steps (default chordal) */
+    int param_set;
     int drop_duplicates;
     l1s_engine engine;
     int engine_set;
