@@ -33,6 +33,7 @@ python/run-tests.sh makes (build/python-venv/bin/python), or install it.
 import argparse
 import subprocess
 import sys
+import tempfile
 
 import numpy as np
 
@@ -63,9 +64,10 @@ OUTLINES = (
 def gmt_outline(region, resolution="h"):
     """The longest closed shoreline polygon in the region, joined from GMT's
     bin pieces (a piece's last point is exactly the next piece's first)."""
-    try:
-        out = subprocess.run(["gmt", "coast", "-R" + region, "-D" + resolution, "-W", "-M"],
-                             capture_output=True, text=True, check=True).stdout
+    try:  # in a scratch directory: gmt leaves a gmt.history file behind
+        with tempfile.TemporaryDirectory() as tmp:
+            out = subprocess.run(["gmt", "coast", "-R" + region, "-D" + resolution, "-W", "-M"],
+                                 capture_output=True, text=True, check=True, cwd=tmp).stdout
     except (OSError, subprocess.CalledProcessError) as e:
         sys.exit("measure_params.py: gmt coast failed (%s); apt-get install gmt gmt-gshhg-high" % e)
     pieces, cur = [], None
