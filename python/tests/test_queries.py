@@ -251,3 +251,18 @@ def test_queries_refuse_a_derivative_view_and_bad_coordinates():
         c.solve(-1, 0.0)
     with pytest.raises(ValueError, match="L1S_ERR_NOT_FINITE"):
         c.solve(0, float("nan"))
+
+
+def test_long_queries_release_the_gil():
+    from test_threads import _runs_without_gil
+
+    p = points(300_000, 3, 5)
+    c = l1spline.L1Curve(p, order=2)
+    ring = l1spline.L1Curve(points(300_000, 2, 6), order=2, closed=True)
+    raw, rawring = c._curve, ring._curve  # the extension's calls, no NumPy around them
+    a, b = raw.start, raw.end
+    assert _runs_without_gil(lambda: raw.solve(0, float(np.median(p[:, 0]))))
+    assert _runs_without_gil(lambda: raw.integral(a, b))
+    assert _runs_without_gil(raw.antiderivative)
+    assert _runs_without_gil(raw.bspline)
+    assert _runs_without_gil(rawring.area)
