@@ -6,13 +6,16 @@ conventions of :mod:`scipy.interpolate`:
 
 - :class:`L1Spline`: functional data ``y(x)``, ``y`` of any shape along
   ``axis`` (like :class:`scipy.interpolate.CubicSpline`).
-- :class:`L1Curve`: parametric curves in R^d (chordal or given parameters),
-  with curvature, arc length and sampling.
+- :class:`L1Curve`: parametric curves in R^d (chordal, centripetal, uniform
+  or given parameters), with curvature, arc length and sampling, exact
+  queries (``solve``, ``integral``, ``antiderivative``, ``area``) and
+  Bezier / B-spline export.
 - :func:`fit_functional`, :func:`fit_curve`: only the knot derivatives
   D^1..D^K, in the C library's layout.
 - :func:`stream`: fits a curve pushed in chunks, in bounded memory.
 
-Every fit, evaluation, curvature, length and sampling call releases the GIL.
+Every fit, evaluation, curvature, length, sampling and query call releases
+the GIL.
 ``__version__`` is the loaded library's ``l1s_version_string()``.
 """
 try:
