@@ -255,7 +255,8 @@ def main():
         cells = []
         for f in DECIMATIONS:
             b = np.concatenate(stats[(c, f)]["bulge"])
-            cells.append("%.3f / %.3f / %d" % (np.quantile(b, 0.95), b.max(), int(np.sum(b > BULGE))))
+            cells.append("%.3f / %.3f / %d"
+                         % (np.quantile(b, 0.95), b.max(), int(np.sum(b > BULGE))))
         print("| %s | %s |" % (c, " | ".join(cells)))
     print()
     print("Self-crossings of the sampled curve (%d samples a segment): crossing pairs "

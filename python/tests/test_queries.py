@@ -118,9 +118,10 @@ def test_integral_against_quad(case):
     c = curve(case, n=12)
     a, b = c.domain
     scale = np.abs(c.derivs(0)).max() * (b - a)
-    bounds = [(a, b), (a + 0.3 * (b - a), a + 0.71 * (b - a)), (a + 0.6 * (b - a), a + 0.2 * (b - a))]
+    w = b - a
+    bounds = [(a, b), (a + 0.3 * w, a + 0.71 * w), (a + 0.6 * w, a + 0.2 * w)]  # the last: t1 < t0
     if c.closed:  # any bounds: outside the period and over more than one
-        bounds += [(a - 0.4 * (b - a), b + 1.3 * (b - a))]
+        bounds += [(a - 0.4 * w, b + 1.3 * w)]
     for t0, t1 in bounds:
         got = c.integral(t0, t1)
         assert got.shape == (c.dim,)
