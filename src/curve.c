@@ -456,15 +456,17 @@ size_t l1s_curve_find_seg(const l1s_curve *cv, double x, size_t hint)
 /* Evaluation                                                              */
 
 /*
- * Position and derivatives 0..nd at x in segment seg into out ((nd + 1) x
- * d). With ex == NULL the values themselves. Otherwise derivative j >= 1 of
- * coordinate c is out[j d + c] 2^ex[j d + c] (a mantissa that cannot have
- * overflowed or underflowed, for curvature) and out[c] is the position.
+ * Position and derivatives 0..nd of segment seg at local variable s into
+ * out ((nd + 1) x d), evaluated at (r, s) 2^-k with r = 1 - s (k = 0 inside
+ * the segment; extrapolation far out, hermite.h). With ex == NULL the
+ * values themselves. Otherwise derivative j >= 1 of coordinate c is out[j d
+ * + c] 2^ex[j d + c] (a mantissa that cannot have overflowed or
+ * underflowed, for curvature) and out[c] is the position.
  */
-static void eval_at(const l1s_curve *cv, size_t seg, double x, int nd, double *out, int *ex)
+static void eval_seg(const l1s_curve *cv, size_t seg, double r, double s, int k, int nd,
+                     double *out, int *ex)
 {
     size_t d = cv->d, width = (size_t)cv->deg + 1;
-    double s = l1s_curve_local_s(cv, seg, x);
     int q = cv->du_exp[seg];
     double scale[L1S_HERMITE_MAX_ROW];
     scale[0] = 1.0;
@@ -475,42 +477,44 @@ static void eval_at(const l1s_curve *cv, size_t seg, double x, int nd, double *o
     switch (cv->order) {
     case 1:
         for (size_t c = 0; c < d; c++)
-            l1s_hermite_eval(1, row + c * width, s, nd, scale, out + c, d);
+            l1s_hermite_eval_rs(1, row + c * width, r, s, nd, scale, out + c, d);
         break;
     case 2:
         for (size_t c = 0; c < d; c++)
-            l1s_hermite_eval(2, row + c * width, s, nd, scale, out + c, d);
+            l1s_hermite_eval_rs(2, row + c * width, r, s, nd, scale, out + c, d);
         break;
     case 3:
         for (size_t c = 0; c < d; c++)
-            l1s_hermite_eval(3, row + c * width, s, nd, scale, out + c, d);
+            l1s_hermite_eval_rs(3, row + c * width, r, s, nd, scale, out + c, d);
         break;
     default:
         for (size_t c = 0; c < d; c++)
-            l1s_hermite_eval(cv->order, row + c * width, s, nd, scale, out + c, d);
+            l1s_hermite_eval_rs(cv->order, row + c * width, r, s, nd, scale, out + c, d);
     }
     const int *re = cv->row_exp + seg * d;
     for (size_t c = 0; c < d; c++) {
-        double b0 = row[c * width], off = l1s_mul_pow2(out[c], re[c]);
+        int e0 = re[c] + k * cv->deg;
+        double b0 = row[c * width], off = l1s_mul_pow2(out[c], e0);
         double p = b0 + off;
         if (!isfinite(p)) /* the offset overflowed, the point need not */
-            p = l1s_mul_pow2(l1s_mul_pow2(b0, -re[c]) + out[c], re[c]);
+            p = l1s_mul_pow2(l1s_mul_pow2(b0, -e0) + out[c], e0);
         out[c] = p;
         for (int j = 1; j <= nd; j++) {
-            size_t k = (size_t)j * d + c;
+            size_t o = (size_t)j * d + c;
+            int e = re[c] - j * q + k * (cv->deg - j);
             if (ex)
-                ex[k] = re[c] - j * q;
+                ex[o] = e;
             else
-                out[k] = l1s_mul_pow2(out[k], re[c] - j * q);
+                out[o] = l1s_mul_pow2(out[o], e);
         }
     }
-    if (s == 0.0 || s == 1.0) {
+    if (k == 0 && (s == 0.0 || s == 1.0)) {
         /* At a knot the Hermite data are the exact answer; the difference
          * triangle would only add rounding. */
-        size_t k = s == 0.0 ? seg : (seg + 1 == cv->n ? 0 : seg + 1);
+        size_t kn = s == 0.0 ? seg : (seg + 1 == cv->n ? 0 : seg + 1);
         int jmax = nd < cv->order ? nd : cv->order;
         for (int j = 0; j <= jmax; j++) {
-            const double *src = cv->derivs + ((size_t)j * cv->n + k) * d;
+            const double *src = cv->derivs + ((size_t)j * cv->n + kn) * d;
             for (size_t c = 0; c < d; c++) {
                 size_t o = (size_t)j * d + c;
                 if (ex && j > 0)
@@ -520,6 +524,77 @@ static void eval_at(const l1s_curve *cv, size_t seg, double x, int nd, double *o
             }
         }
     }
+}
+
+/* Position and derivatives 0..nd at x in segment seg (eval_seg). */
+static void eval_at(const l1s_curve *cv, size_t seg, double x, int nd, double *out, int *ex)
+{
+    double s = l1s_curve_local_s(cv, seg, x);
+    eval_seg(cv, seg, 1.0 - s, s, 0, nd, out, ex);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Extrapolation (l1s_curve_set_extrapolate)                               */
+
+l1s_status l1s_curve_set_extrapolate(l1s_curve *curve, l1s_extrapolate mode)
+{
+    if (!curve)
+        return L1S_ERR_NULL;
+    if (mode != L1S_EXTRAPOLATE_ERROR && mode != L1S_EXTRAPOLATE_EXTEND &&
+        mode != L1S_EXTRAPOLATE_CLAMP)
+        return L1S_ERR_ARG;
+    curve->extrapolate = mode;
+    return L1S_OK;
+}
+
+l1s_extrapolate l1s_curve_extrapolate(const l1s_curve *curve)
+{
+    return curve ? curve->extrapolate : L1S_EXTRAPOLATE_ERROR;
+}
+
+/* Below this |s| the local variable of an extended segment is used as it
+ * is; beyond it the pair (r, s) is scaled (eval_seg), so the triangle
+ * cannot overflow. */
+#define EXTEND_PLAIN 65536.0
+
+/*
+ * eval_at for t outside the domain of an open curve, by the curve's
+ * extrapolation mode: 0 (nothing written) when t is not finite or the mode
+ * is ERROR. EXTEND: the end segment's polynomial at its local variable s <
+ * 0 or s > 1. CLAMP: the end point, derivatives 0.
+ */
+static int eval_outside(const l1s_curve *cv, double t, int nd, double *out, int *ex)
+{
+    if (!isfinite(t) || cv->extrapolate == L1S_EXTRAPOLATE_ERROR)
+        return 0;
+    int left = t < cv->u[0];
+    size_t seg = left ? 0 : cv->nseg - 1, d = cv->d;
+    if (cv->extrapolate == L1S_EXTRAPOLATE_CLAMP) {
+        const double *src = cv->derivs + (left ? 0 : (cv->n - 1)) * d;
+        for (size_t c = 0; c < d; c++)
+            out[c] = src[c];
+        for (size_t o = d; o < ((size_t)nd + 1) * d; o++) {
+            out[o] = 0.0;
+            if (ex)
+                ex[o] = 0;
+        }
+        return 1;
+    }
+    /* s = off / du, off = t - u[seg] = mo 2^eo (the halves where the
+     * difference overflows), du = m 2^q, 1 / m = inv_du. */
+    int eo;
+    double mo = l1s_split_diff(cv->u[seg], t, &eo);
+    double sm = mo * cv->inv_du[seg];
+    long es = (long)eo - (long)cv->du_exp[seg];
+    double s = es < 1000 && es > -1000 ? l1s_mul_pow2(sm, (int)es) : (es > 0 ? INFINITY : 0.0);
+    if (fabs(s) < EXTEND_PLAIN) {
+        eval_seg(cv, seg, 1.0 - s, s, 0, nd, out, ex);
+    } else {
+        /* (r, s) 2^-es = (2^-es - sm, sm); es is at most a few thousand. */
+        int k = (int)es;
+        eval_seg(cv, seg, l1s_mul_pow2(1.0, -k) - sm, sm, k, nd, out, ex);
+    }
+    return 1;
 }
 
 /* The first bad index found by any worker (SIZE_MAX: none). */
@@ -546,8 +621,12 @@ static size_t eval_range(const l1s_curve *curve, size_t k0, size_t k1, const dou
     for (size_t b0 = k0; b0 < k1; b0 += BATCH) {
         size_t m = k1 - b0 < BATCH ? k1 - b0 : BATCH;
         for (size_t k = 0; k < m; k++) {
-            if (!l1s_curve_map_param(curve, t[b0 + k], &xs[k]))
-                return b0 + k + 1;
+            if (!l1s_curve_map_param(curve, t[b0 + k], &xs[k])) {
+                if (!eval_outside(curve, t[b0 + k], nderiv, out + (b0 + k) * block, NULL))
+                    return b0 + k + 1;
+                segs[k] = SIZE_MAX; /* done */
+                continue;
+            }
             segs[k] = hint = l1s_curve_find_seg(curve, xs[k], hint);
 #if defined(__GNUC__)
             const double *row = curve->rows + hint * curve->d * width;
@@ -557,7 +636,8 @@ static size_t eval_range(const l1s_curve *curve, size_t k0, size_t k1, const dou
 #endif
         }
         for (size_t k = 0; k < m; k++)
-            eval_at(curve, segs[k], xs[k], nderiv, out + (b0 + k) * block, NULL);
+            if (segs[k] != SIZE_MAX)
+                eval_at(curve, segs[k], xs[k], nderiv, out + (b0 + k) * block, NULL);
     }
     return 0;
 }
@@ -684,10 +764,12 @@ static size_t curvature_range(const l1s_curve *curve, size_t k0, size_t k1, cons
     size_t d = curve->d, hint = 0;
     for (size_t k = k0; k < k1; k++) {
         double x;
-        if (!l1s_curve_map_param(curve, t[k], &x))
+        if (l1s_curve_map_param(curve, t[k], &x)) {
+            hint = l1s_curve_find_seg(curve, x, hint);
+            eval_at(curve, hint, x, 2, buf, ex);
+        } else if (!eval_outside(curve, t[k], 2, buf, ex)) {
             return k + 1;
-        hint = l1s_curve_find_seg(curve, x, hint);
-        eval_at(curve, hint, x, 2, buf, ex);
+        }
         kappa[k] = curvature_of(d, buf + d, ex + d, buf + 2 * d, ex + 2 * d);
     }
     return 0;

@@ -41,6 +41,7 @@ struct l1s_curve {
     double grid_scale; /* nseg / (end - start) */
     double length_tol; /* relative accuracy of lengths and sampling */
     _Atomic(l1s_length_table *) lengths; /* NULL until first needed */
+    l1s_extrapolate extrapolate;         /* open curves outside [start, end] */
 };
 
 /* Default relative accuracy of arc lengths. */

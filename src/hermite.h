@@ -147,12 +147,27 @@ static inline void l1s_hermite_level(int p, double r, double s, double *w)
  * Casteljau; the j-th derivative is N!/(N-j)! times the j-th forward
  * difference of the j + 1 points left at level N - j.
  */
+static inline void l1s_hermite_eval_rs(int order, const double *row, double r, double s, int nderiv,
+                                       const double *scale, double *res, size_t res_stride);
 static inline void l1s_hermite_eval(int order, const double *row, double s, int nderiv,
                                     const double *scale, double *res, size_t res_stride)
 {
+    l1s_hermite_eval_rs(order, row, 1.0 - s, s, nderiv, scale, res, res_stride);
+}
+
+/*
+ * The same at the pair (r, s) in place of (1 - s, s). The polynomial is
+ * homogeneous in (r, s): at (r, s) 2^-k, r = 1 - s, the results are the
+ * ones at s times 2^-k(N - j) for derivative j (position: 2^-kN), exactly,
+ * which keeps the triangle's values near 1 far outside [0, 1]
+ * (extrapolation, curve.c). Outside [0, 1] de Casteljau is still the
+ * polynomial, without the convex combinations' stability.
+ */
+static inline void l1s_hermite_eval_rs(int order, const double *row, double r, double s, int nderiv,
+                                       const double *scale, double *res, size_t res_stride)
+{
     int n = 2 * order + 1;
     double w[L1S_HERMITE_MAX_ROW], q[L1S_HERMITE_MAX_ROW];
-    double r = 1.0 - s;
     l1s_hermite_load(order, row, w);
     for (int p = n; p >= 1; p--) {
         /* p + 1 points are left: they give the p-th derivative. */

@@ -27,7 +27,9 @@
  *    call; nothing is retained unless a call says it copies.
  *  - The library never prints, never aborts and never exits.
  *  - Thread safety: every function is reentrant. A curve is immutable after
- *    it is built, so any number of threads may evaluate one curve at once.
+ *    it is built (but for l1s_curve_length_tol and
+ *    l1s_curve_set_extrapolate), so any number of threads may evaluate one
+ *    curve at once.
  *    A stream must be used by one thread at a time. Fits may use worker
  *    threads (options.engine, options.threads): pipeline workers are joined
  *    before the call returns; the batch engine's OpenMP team stays in
@@ -296,7 +298,9 @@ L1S_API const double *l1s_curve_derivs(const l1s_curve *curve, int j);
  * parameters t. out: count blocks of (nderiv + 1) x d: derivative j of
  * coordinate c at t[k] is out[(k*(nderiv+1) + j)*d + c].
  * Outside the domain: open curves fail with L1S_ERR_DOMAIN (bad_index, if
- * not NULL, gets the first such k); closed curves wrap modulo the period.
+ * not NULL, gets the first such k) unless l1s_curve_set_extrapolate chose
+ * another rule; closed curves wrap modulo the period. A t that is NaN or
+ * infinite fails with L1S_ERR_DOMAIN whatever the rule.
  * Safe to call from several threads on one curve.
  *
  * Threads (this call and l1s_curve_curvature, l1s_curve_length,
@@ -326,6 +330,30 @@ L1S_API l1s_status l1s_curve_eval(const l1s_curve *curve, size_t count, const do
  * l1s_curve_eval. */
 L1S_API l1s_status l1s_curve_curvature(const l1s_curve *curve, size_t count, const double *t,
                                        double *kappa, size_t *bad_index);
+
+/* What l1s_curve_eval and l1s_curve_curvature give at a finite t outside
+ * [start, end] of an open curve (closed curves wrap; the rule is kept but
+ * has no effect). Everything else (integrals, lengths, solving, sampling)
+ * keeps to the domain. */
+typedef enum l1s_extrapolate {
+    L1S_EXTRAPOLATE_ERROR = 0,  /* L1S_ERR_DOMAIN (the default) */
+    L1S_EXTRAPOLATE_EXTEND = 1, /* the end segment's polynomial continued
+                                   (SciPy's extrapolate=True): position and
+                                   every derivative, curvature from them */
+    L1S_EXTRAPOLATE_CLAMP = 2   /* the end point; every derivative and the
+                                   curvature 0 (the curve at the clamped
+                                   parameter, held still: numpy.interp's
+                                   rule, the derivatives of p(clamp(t))) */
+} l1s_extrapolate;
+
+/* Sets the extrapolation rule of a curve (a new curve has
+ * L1S_EXTRAPOLATE_ERROR; l1s_curve_antiderivative's result too). Like
+ * l1s_curve_length_tol this changes the curve: not while other threads use
+ * it. Errors: L1S_ERR_NULL, L1S_ERR_ARG (not one of the three). */
+L1S_API l1s_status l1s_curve_set_extrapolate(l1s_curve *curve, l1s_extrapolate mode);
+
+/* The curve's extrapolation rule (L1S_EXTRAPOLATE_ERROR for NULL). */
+L1S_API l1s_extrapolate l1s_curve_extrapolate(const l1s_curve *curve);
 
 /* Arc length between t0 <= t1 (both inside the domain; closed curves: t1 -
  * t0 may exceed the period), with a relative accuracy of the curve's length
