@@ -281,7 +281,7 @@ static int check_at_domain(const sampler *s, const arclen *a, const char *name, 
         cli_error_at(name, 1, 1, "no values");
         return CLI_INPUT;
     }
-    if (l1s_curve_closed(s->curve))
+    if (l1s_curve_closed(s->curve) || s->o->extrapolate != L1S_EXTRAPOLATE_ERROR)
         return CLI_OK;
     int by_len = s->o->by == L1S_BY_ARCLENGTH;
     double lo = by_len ? 0 : l1s_curve_start(s->curve),
@@ -353,6 +353,7 @@ static int sample_curve(sampler *s)
     if (rc != CLI_OK)
         return rc;
     s->curve = curve;
+    (void)l1s_curve_set_extrapolate(curve, o->extrapolate);
     if (o->curvature && o->functional && s->nd < 2)
         s->nd = 2;
     if ((rc = sampler_buffers(s)) != CLI_OK)

@@ -9,5 +9,8 @@ int cli_cmd_sample(int argc, char **argv);
 int cli_cmd_plot(int argc, char **argv);
 int cli_cmd_demo(int argc, char **argv);
 int cli_cmd_info(int argc, char **argv);
+int cli_cmd_export(int argc, char **argv);
+int cli_cmd_cut(int argc, char **argv);
+int cli_cmd_measure(int argc, char **argv);
 
 #endif

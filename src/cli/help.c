@@ -15,6 +15,9 @@ void cli_help_main(void)
           "  fit      derivatives D^1..D^K at every input point (streams from pipes)\n"
           "  sample   evaluate the spline: uniform samples, a step, or given parameters\n"
           "  plot     an SVG picture: data, spline, curvature comb, cubic spline\n"
+          "  export   the spline for CAD: DXF SPLINE, SVG path, JSON or .npy B-spline\n"
+          "  cut      where one coordinate equals a value (a plane cut): points, intervals\n"
+          "  measure  arc length, integral of every coordinate, enclosed area\n"
           "  demo     fit a built-in 1,000,000-point 3D scan of a machined part\n"
           "  info     versions, the machine's topology, engines, methods, formats\n"
           "\n"
@@ -91,7 +94,7 @@ void cli_help_sample(void)
 {
     fputs("Usage: l1spline sample [FIT OPTIONS] (--count M | --step S | --at FILE)\n"
           "                       [--by param|arclength] [--derivs J] [--curvature]\n"
-          "                       [-o OUT] [INPUT | -]\n"
+          "                       [--extrapolate error|extend|clamp] [-o OUT] [INPUT | -]\n"
           "\n"
           "Builds the spline and writes rows: the parameter, the position, the\n"
           "derivatives 1..J and, with --curvature, the curvature (CSV, .npy or raw).\n"
@@ -104,6 +107,9 @@ void cli_help_sample(void)
           "  --by param|arclength  uniform in the parameter (default) or in arc length\n"
           "  --derivs J         derivatives 1..J as well (J <= 2K+1; default 0)\n"
           "  --curvature        a curvature column (functional: of the graph (x, y(x)))\n"
+          "  --extrapolate error|extend|clamp  --at parameters outside an open curve:\n"
+          "                     an error (default), the end polynomials continued, or\n"
+          "                     the end point with derivatives and curvature 0\n"
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
           "\n"
@@ -187,5 +193,85 @@ void cli_help_info(void)
           "\n"
           "Example:\n"
           "  l1spline info\n",
+          stdout);
+}
+
+void cli_help_export(void)
+{
+    fputs("Usage: l1spline export [FIT OPTIONS] [--export-format dxf|svg|json|npy]\n"
+          "                       [--svg-tolerance T] -o OUT [INPUT | -]\n"
+          "\n"
+          "Fits the spline and writes it, by OUT's extension or --export-format:\n"
+          "  .dxf   ASCII DXF (AC1015) with one SPLINE entity: the clamped B-spline of\n"
+          "         degree 2K+1 (end knots 2K+2 times, interior knots K+1 times) and\n"
+          "         its control points; curves in 2-D (planar, z = 0) or 3-D\n"
+          "  .svg   a path of a plane curve: at order 1 its segments as exact cubic\n"
+          "         Beziers; at order K >= 2 every segment split into 2^k equal pieces,\n"
+          "         each the cubic with the curve's position and tangent at its ends,\n"
+          "         k the least for which every piece is within T of the curve at 7\n"
+          "         points (a note on stderr says how many pieces)\n"
+          "  .json  {\"degree\", \"dim\", \"closed\", \"functional\", \"knots\",\n"
+          "         \"control_points\"}\n"
+          "  .npy   one float64 vector: degree, dim, closed, nknots, nctrl, the knots,\n"
+          "         then the control points row by row\n"
+          "Functional fits (--functional) are written as their graph (x, y1..ym): x's\n"
+          "control points are the Greville abscissae. Closed curves: the B-spline over\n"
+          "one period, its first control point equal to its last.\n"
+          "\n"
+          "Options:\n"
+          "  -o, --output OUT   write OUT atomically ('-': standard output, with\n"
+          "                     --export-format)\n"
+          "  --export-format F  dxf, svg, json or npy (default: by OUT's extension)\n"
+          "  --svg-tolerance T  order >= 2: the SVG cubics' distance to the curve\n"
+          "                     (default 1e-6 of the control points' bounding box)\n"
+          "\n"
+          "Fit options:\n" FIT_OPTIONS "\n"
+          "Example:\n"
+          "  l1spline export --order 2 -o part.dxf scan.csv\n",
+          stdout);
+}
+
+void cli_help_cut(void)
+{
+    fputs("Usage: l1spline cut [FIT OPTIONS] --coord NAME --value V [--output-format F]\n"
+          "                    [-o OUT] [INPUT | -]\n"
+          "\n"
+          "Fits the spline and writes every parameter where coordinate NAME equals V\n"
+          "(a plane cut), solved exactly on the Bernstein coefficients, in parameter\n"
+          "order: rows kind (0: the curve crosses or touches at t0 = t1; 1: it lies\n"
+          "on the plane over [t0, t1]), t0, t1, the position at t0, the position at\n"
+          "t1 (CSV, .npy or raw). Tangent touches and roots at knots are one row.\n"
+          "\n"
+          "Options:\n"
+          "  --coord NAME       the coordinate: a column name (x, y, z, a header name)\n"
+          "                     or its index from 0\n"
+          "  --value V          the plane's value\n"
+          "  -o, --output OUT   write OUT atomically (default: standard output)\n"
+          "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
+          "\n"
+          "Fit options:\n" FIT_OPTIONS "\n"
+          "Example:\n"
+          "  l1spline cut --order 2 --coord z --value 0.5 scan.csv\n",
+          stdout);
+}
+
+void cli_help_measure(void)
+{
+    fputs("Usage: l1spline measure [FIT OPTIONS] [--from T0] [--to T1] [-o OUT] [INPUT | -]\n"
+          "\n"
+          "Fits the spline and writes lines 'quantity,value': the domain (start, end),\n"
+          "the interval measured (from, to; default the whole domain), the arc length\n"
+          "over it (parametric curves, to 1e-12 relative), the integral over it of\n"
+          "every coordinate in the parameter (integral_NAME, exact on the Bernstein\n"
+          "coefficients) and, for a closed plane curve, the signed enclosed area\n"
+          "(counter-clockwise positive).\n"
+          "\n"
+          "Options:\n"
+          "  --from T0, --to T1 the interval (inside the domain of an open curve)\n"
+          "  -o, --output OUT   write OUT atomically (default: standard output)\n"
+          "\n"
+          "Fit options:\n" FIT_OPTIONS "\n"
+          "Example:\n"
+          "  l1spline measure --closed --order 2 outline.csv\n",
           stdout);
 }

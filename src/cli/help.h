@@ -9,5 +9,8 @@ void cli_help_sample(void);
 void cli_help_plot(void);
 void cli_help_demo(void);
 void cli_help_info(void);
+void cli_help_export(void);
+void cli_help_cut(void);
+void cli_help_measure(void);
 
 #endif

@@ -40,8 +40,9 @@ static const struct command {
     const char *name;
     int (*run)(int argc, char **argv);
 } commands[] = {
-    {"fit", cli_cmd_fit},   {"sample", cli_cmd_sample}, {"plot", cli_cmd_plot},
-    {"demo", cli_cmd_demo}, {"info", cli_cmd_info},
+    {"fit", cli_cmd_fit},   {"sample", cli_cmd_sample},   {"plot", cli_cmd_plot},
+    {"demo", cli_cmd_demo}, {"info", cli_cmd_info},       {"export", cli_cmd_export},
+    {"cut", cli_cmd_cut},   {"measure", cli_cmd_measure},
 };
 
 /* Help and version text goes to stdout: check it really went out. */
@@ -57,7 +58,8 @@ static int finish(int rc)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        cli_error("missing command: fit, sample, plot, demo or info (see 'l1spline --help')");
+        cli_error("missing command: fit, sample, plot, export, cut, measure, demo or info (see "
+                  "'l1spline --help')");
         return CLI_INPUT;
     }
     const char *cmd = argv[1];

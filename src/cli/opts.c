@@ -317,6 +317,75 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
     return CLI_OK;
 }
 
+static int set_extrapolate(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    static const cli_choice modes[] = {{"error", L1S_EXTRAPOLATE_ERROR},
+                                       {"extend", L1S_EXTRAPOLATE_EXTEND},
+                                       {"clamp", L1S_EXTRAPOLATE_CLAMP},
+                                       {NULL, 0}};
+    int i = choose(d, modes, val);
+    if (i < 0)
+        return CLI_INPUT;
+    o->extrapolate = (l1s_extrapolate)modes[i].value;
+    return CLI_OK;
+}
+
+static int set_export_format(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    static const cli_choice formats[] = {{"dxf", CLI_EXPORT_DXF},
+                                         {"svg", CLI_EXPORT_SVG},
+                                         {"json", CLI_EXPORT_JSON},
+                                         {"npy", CLI_EXPORT_NPY},
+                                         {NULL, 0}};
+    int i = choose(d, formats, val);
+    if (i < 0)
+        return CLI_INPUT;
+    o->export_fmt = formats[i].value;
+    return CLI_OK;
+}
+
+/* A finite number, the whole string. */
+static int parse_number(const char *val, double *out)
+{
+    char *end;
+    double v = strtod(val, &end);
+    if (!*val || *end || !isfinite(v))
+        return 0;
+    *out = v;
+    return 1;
+}
+
+static int set_svg_tolerance(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->svg_tolerance) || !(o->svg_tolerance > 0))
+        return bad_value(d, "a positive finite number", val);
+    return CLI_OK;
+}
+
+static int set_value(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->value))
+        return bad_value(d, "a finite number", val);
+    o->value_set = 1;
+    return CLI_OK;
+}
+
+static int set_from(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->from))
+        return bad_value(d, "a finite number", val);
+    o->from_set = 1;
+    return CLI_OK;
+}
+
+static int set_to(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->to))
+        return bad_value(d, "a finite number", val);
+    o->to_set = 1;
+    return CLI_OK;
+}
+
 /* ---- the tables ---- */
 
 #define FLAG(name, member, value)                                                                  \
@@ -367,6 +436,32 @@ static const cli_optdef sample_opts[] = {
     VALUE("by", 0, set_by),
     VALUE("derivs", 0, set_derivs),
     FLAG("curvature", curvature, 1),
+    VALUE("extrapolate", 0, set_extrapolate),
+    {NULL, 0, 0, NULL, 0, 0},
+};
+
+static const cli_optdef export_opts[] = {
+    COMMON_OPTS,
+    CURVE_OPTS,
+    VALUE("export-format", 0, set_export_format),
+    VALUE("svg-tolerance", 0, set_svg_tolerance),
+    {NULL, 0, 0, NULL, 0, 0},
+};
+
+static const cli_optdef cut_opts[] = {
+    COMMON_OPTS,
+    CURVE_OPTS,
+    OUT_FORMAT_OPT,
+    {"coord", 0, required_argument, set_string, offsetof(cli_opts, coord), 0},
+    VALUE("value", 0, set_value),
+    {NULL, 0, 0, NULL, 0, 0},
+};
+
+static const cli_optdef measure_opts[] = {
+    COMMON_OPTS,
+    CURVE_OPTS,
+    VALUE("from", 0, set_from),
+    VALUE("to", 0, set_to),
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -399,6 +494,12 @@ static const cli_optdef *table_of(int cmd)
         return sample_opts;
     case CLI_CMD_PLOT:
         return plot_opts;
+    case CLI_CMD_EXPORT:
+        return export_opts;
+    case CLI_CMD_CUT:
+        return cut_opts;
+    case CLI_CMD_MEASURE:
+        return measure_opts;
     default:
         return demo_opts;
     }
@@ -530,8 +631,20 @@ static int check(int cmd, cli_opts *o)
         cli_error("plot: --plane applies to parametric curves, not with --functional");
         return CLI_INPUT;
     }
+    if (cmd == CLI_CMD_CUT && (!o->coord || !o->value_set)) {
+        cli_error("cut: give the plane as --coord NAME --value V (see 'l1spline cut --help')");
+        return CLI_INPUT;
+    }
+    if (cmd == CLI_CMD_MEASURE && o->from_set && o->to_set && !(o->from <= o->to)) {
+        cli_error("measure: --from %g is after --to %g", o->from, o->to);
+        return CLI_INPUT;
+    }
     if (cmd != CLI_CMD_SAMPLE)
         return CLI_OK;
+    if (o->extrapolate != L1S_EXTRAPOLATE_ERROR && o->by == L1S_BY_ARCLENGTH) {
+        cli_error("sample: --extrapolate applies to parameters, not with --by arclength");
+        return CLI_INPUT;
+    }
     if (o->modes > 1) {
         cli_error("sample: give only one of --count, --step and --at");
         return CLI_INPUT;

@@ -58,10 +58,33 @@ typedef struct cli_opts {
     /* demo */
     size_t points;
     const char *outdir;
+    /* sample: outside an open curve's domain */
+    l1s_extrapolate extrapolate;
+    /* export */
+    int export_fmt;       /* CLI_EXPORT_* (0: by the output's extension) */
+    double svg_tolerance; /* 0: 1e-6 of the data's bounding-box diagonal */
+    /* cut */
+    const char *coord; /* a column name or a 0-based index */
+    double value;
+    int value_set;
+    /* measure */
+    double from, to;
+    int from_set, to_set;
 } cli_opts;
 
+/* export formats */
+enum { CLI_EXPORT_AUTO = 0, CLI_EXPORT_DXF, CLI_EXPORT_SVG, CLI_EXPORT_JSON, CLI_EXPORT_NPY };
+
 /* Option sets accepted by each command. */
-enum { CLI_CMD_FIT = 1, CLI_CMD_SAMPLE = 2, CLI_CMD_DEMO = 4, CLI_CMD_PLOT = 8 };
+enum {
+    CLI_CMD_FIT = 1,
+    CLI_CMD_SAMPLE = 2,
+    CLI_CMD_DEMO = 4,
+    CLI_CMD_PLOT = 8,
+    CLI_CMD_EXPORT = 16,
+    CLI_CMD_CUT = 32,
+    CLI_CMD_MEASURE = 64
+};
 
 /* Defaults of a command's options. */
 void cli_opts_init(cli_opts *o, const char *command);

@@ -1,0 +1,101 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
+/*
+ * l1spline export: fits the input as sample does and writes the spline for
+ * CAD and plotting: DXF (a SPLINE entity), SVG (a path), JSON or .npy (the
+ * clamped B-spline). Writers: export.c.
+ */
+#define _POSIX_C_SOURCE 200809L /* strcasecmp */
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cli.h"
+#include "export.h"
+
+/* The format of o: --export-format, else OUT's extension. */
+static int export_format(const cli_opts *o)
+{
+    if (o->export_fmt != CLI_EXPORT_AUTO)
+        return o->export_fmt;
+    const char *dot = o->output && !cli_is_stdio(o->output) ? strrchr(o->output, '.') : NULL;
+    static const struct {
+        const char *ext;
+        int fmt;
+    } exts[] = {{".dxf", CLI_EXPORT_DXF},
+                {".svg", CLI_EXPORT_SVG},
+                {".json", CLI_EXPORT_JSON},
+                {".npy", CLI_EXPORT_NPY}};
+    if (dot)
+        for (size_t i = 0; i < sizeof exts / sizeof exts[0]; i++)
+            if (strcasecmp(dot, exts[i].ext) == 0)
+                return exts[i].fmt;
+    if (!o->output || cli_is_stdio(o->output))
+        cli_error("export: give -o OUT.dxf, .svg, .json or .npy, or --export-format F for "
+                  "standard output");
+    else
+        cli_error("export: cannot tell the format of '%s' from its extension (.dxf, .svg, "
+                  ".json or .npy; or give --export-format)",
+                  o->output);
+    return CLI_EXPORT_AUTO;
+}
+
+static int write_export(const cli_opts *o, int fmt, cli_out *out, cli_data *dt, cli_progress *prog)
+{
+    l1s_report rep;
+    l1s_curve *curve = NULL;
+    int rc = cli_fit_curve(o, dt, &curve, &rep, prog);
+    if (rc != CLI_OK)
+        return rc;
+    cli_bspline b;
+    if ((rc = cli_bspline_build(curve, o->functional, &b)) == CLI_OK) {
+        switch (fmt) {
+        case CLI_EXPORT_DXF:
+            rc = cli_export_dxf(out, &b);
+            break;
+        case CLI_EXPORT_JSON:
+            rc = cli_export_json(out, &b, o->functional);
+            break;
+        case CLI_EXPORT_NPY:
+            rc = cli_export_npy(out, &b);
+            break;
+        default: {
+            size_t pieces = 0;
+            double tol = 0;
+            rc = cli_export_svg(out, curve, o->functional, &b, o->svg_tolerance, &pieces, &tol);
+            if (rc == CLI_OK && !o->quiet && l1s_curve_order(curve) > 1)
+                cli_error("export: order %d drawn as %zu cubic pieces within %g of the curve",
+                          l1s_curve_order(curve), pieces, tol);
+        }
+        }
+        cli_bspline_free(&b);
+    }
+    l1s_curve_free(curve);
+    return rc;
+}
+
+int cli_cmd_export(int argc, char **argv)
+{
+    cli_opts o;
+    cli_opts_init(&o, "export");
+    int rc = cli_parse(CLI_CMD_EXPORT, argc, argv, &o);
+    if (rc != CLI_OK)
+        return rc < 0 ? (cli_help_export(), CLI_OK) : rc;
+    int fmt = export_format(&o);
+    if (fmt == CLI_EXPORT_AUTO)
+        return CLI_INPUT;
+    cli_out *out;
+    cli_out_input_name(o.input);
+    if ((rc = cli_out_open(&out, o.output)) != CLI_OK)
+        return rc;
+    cli_progress *prog = cli_progress_new(&o);
+    cli_data dt;
+    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK) {
+        rc = write_export(&o, fmt, out, &dt, prog);
+        cli_data_free(&dt);
+    }
+    cli_progress_free(prog);
+    if (rc == CLI_OK || cli_out_failed(out))
+        return cli_out_commit(out);
+    cli_out_abort(out);
+    return rc;
+}
