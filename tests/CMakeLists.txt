@@ -51,3 +51,7 @@ endforeach()
 include("${CMAKE_CURRENT_SOURCE_DIR}/install.cmake")
 # Fault injection: the interposed allocator and the library driver.
 add_subdirectory(fault)
+# The DXF export read back by ezdxf (python3-ezdxf; skipped without it).
+add_test(NAME test_export_dxf COMMAND /usr/bin/python3
+  "${CMAKE_CURRENT_SOURCE_DIR}/test_export_dxf.py" $<TARGET_FILE:l1spline>)
+set_tests_properties(test_export_dxf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
