@@ -28,4 +28,6 @@ if(L1S_HAVE_GLOBAL)
   target_link_libraries(l1s_bench PRIVATE l1spline_global_lib)
   target_compile_definitions(l1s_bench PRIVATE L1S_BENCH_HAVE_GLOBAL)
 endif()
+# The export writers (bench_export.c) live in the command line's modules.
+target_link_libraries(l1s_bench PRIVATE l1spline_cli)
 l1s_target_flags(l1s_bench)

@@ -71,7 +71,8 @@ void bench_register_window(void);
 void bench_register_fit(void);
 void bench_register_eval(void);
 void bench_register_tune(void);
-void bench_register_geom(void); /* bench_geom.c */
+void bench_register_geom(void);   /* bench_geom.c */
+void bench_register_export(void); /* bench_export.c */
 void bench_register_gsl(void);
 void bench_register_scaling(void); /* bench_scaling.c */
 void bench_register_global(void);  /* bench_global.c, with --l1s_global */

@@ -70,6 +70,7 @@ int main(int argc, char **argv)
     bench_register_tune();
     bench_register_scaling();
     bench_register_geom();
+    bench_register_export();
     if (global)
         bench_register_global();
     return gb_main(argc, argv);

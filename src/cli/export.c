@@ -11,6 +11,7 @@
 
 #include "diag.h"
 #include "export.h"
+#include "num.h"
 
 void cli_bspline_free(cli_bspline *b)
 {
@@ -65,6 +66,13 @@ int cli_bspline_build(const l1s_curve *cv, int functional, cli_bspline *b)
     return CLI_OK;
 }
 
+/* v as "%.17g" (cli_fmt17: nine times as fast as printf), -0 as 0. */
+static void put_num(cli_out *o, double v)
+{
+    char b[32];
+    cli_out_write(o, b, cli_fmt17(v == 0 ? 0.0 : v, b));
+}
+
 /* ---- DXF ---- */
 
 static void dxf_pair(cli_out *o, int code, const char *value)
@@ -74,7 +82,11 @@ static void dxf_pair(cli_out *o, int code, const char *value)
 
 static void dxf_num(cli_out *o, int code, double v)
 {
-    cli_out_printf(o, "%d\n%.17g\n", code, v == 0 ? 0.0 : v);
+    char b[16];
+    int n = snprintf(b, sizeof b, "%d\n", code);
+    cli_out_write(o, b, (size_t)n);
+    put_num(o, v);
+    cli_out_write(o, "\n", 1);
 }
 
 static void dxf_int(cli_out *o, int code, long v)
@@ -139,13 +151,19 @@ int cli_export_json(cli_out *o, const cli_bspline *b, int functional)
                    "{\n  \"format\": \"l1spline-bspline\",\n  \"degree\": %d,\n  \"dim\": %zu,\n"
                    "  \"closed\": %s,\n  \"functional\": %s,\n  \"knots\": [",
                    b->degree, b->dim, b->closed ? "true" : "false", functional ? "true" : "false");
-    for (size_t i = 0; i < b->nknots; i++)
-        cli_out_printf(o, "%s%.17g", i ? ", " : "", b->knots[i]);
+    for (size_t i = 0; i < b->nknots; i++) {
+        if (i)
+            cli_out_write(o, ", ", 2);
+        put_num(o, b->knots[i]);
+    }
     cli_out_str(o, "],\n  \"control_points\": [");
     for (size_t i = 0; i < b->nctrl; i++) {
         cli_out_str(o, i ? ",\n    [" : "\n    [");
-        for (size_t c = 0; c < b->dim; c++)
-            cli_out_printf(o, "%s%.17g", c ? ", " : "", b->ctrl[i * b->dim + c]);
+        for (size_t c = 0; c < b->dim; c++) {
+            if (c)
+                cli_out_write(o, ", ", 2);
+            put_num(o, b->ctrl[i * b->dim + c]);
+        }
         cli_out_str(o, "]");
     }
     cli_out_str(o, "\n  ]\n}\n");
@@ -216,7 +234,10 @@ static int plane_eval(const l1s_curve *cv, int functional, size_t count, const d
 
 static void svg_point(cli_out *o, const char *cmd, const double *p)
 {
-    cli_out_printf(o, "%s%.17g %.17g", cmd, p[0] == 0 ? 0.0 : p[0], p[1] == 0 ? 0.0 : p[1]);
+    cli_out_str(o, cmd);
+    put_num(o, p[0]);
+    cli_out_write(o, " ", 1);
+    put_num(o, p[1]);
 }
 
 /* The 4 control points of cubic segment seg (order 1) into c (4 x 2). */
