@@ -76,8 +76,11 @@ static double *json_numbers(const char *s, size_t *count)
             char *end;
             double x = strtod(p, &end);
             assert_true(end > p);
-            if (n == cap)
-                v = realloc(v, (cap *= 2) * sizeof(double));
+            if (n == cap) {
+                double *g = realloc(v, (cap *= 2) * sizeof(double));
+                assert_non_null(g);
+                v = g;
+            }
             v[n++] = x;
             p = end - 1;
         } else {
@@ -151,7 +154,7 @@ static void de_boor(const bsp *b, double t, long double *out)
     size_t span = (size_t)p;
     while (span + 1 < b->nc && b->knots[span + 1] <= t)
         span++;
-    long double dpt[34 * 4];
+    long double dpt[34 * 4] = {0};
     assert_true(b->dim <= 4 && p <= 33);
     for (int j = 0; j <= p; j++)
         for (size_t c = 0; c < b->dim; c++)
@@ -162,8 +165,8 @@ static void de_boor(const bsp *b, double t, long double *out)
             long double lo = b->knots[i], hi = b->knots[i + (size_t)p + 1 - (size_t)r];
             long double a = ((long double)t - lo) / (hi - lo);
             for (size_t c = 0; c < b->dim; c++)
-                dpt[(size_t)j * b->dim + c] = (1 - a) * dpt[(size_t)(j - 1) * b->dim + c] +
-                                              a * dpt[(size_t)j * b->dim + c];
+                dpt[(size_t)j * b->dim + c] =
+                    (1 - a) * dpt[(size_t)(j - 1) * b->dim + c] + a * dpt[(size_t)j * b->dim + c];
         }
     for (size_t c = 0; c < b->dim; c++)
         out[c] = dpt[(size_t)p * b->dim + c];
@@ -206,8 +209,8 @@ static double scale_of(const double *p, size_t n)
 
 /* Exports input with the fit options, reads the B-spline back (JSON or
  * .npy), checks it against sample at 301 parameters over the domain. */
-static void round_trip(const char *input, const char *out_name, const char *const *fit, double scale,
-                       int functional)
+static void round_trip(const char *input, const char *out_name, const char *const *fit,
+                       double scale, int functional)
 {
     const char *out = tc_path(out_name);
     const char *args[24] = {"export", "-q", "-o", out};
@@ -247,8 +250,8 @@ static void round_trip(const char *input, const char *out_name, const char *cons
                                      : tab.v[k * tab.cols + 1 + c];
             double err = (double)fabsl(p[c] - want);
             if (!(err <= 1e-12 * scale))
-                fail_msg("%s: t = %.17g coord %zu: de Boor %.17Lg, sample %.17g", out_name, t[k],
-                         c, p[c], want);
+                fail_msg("%s: t = %.17g coord %zu: de Boor %.17Lg, sample %.17g", out_name, t[k], c,
+                         p[c], want);
         }
     }
     tc_table_free(&tab);
@@ -311,8 +314,11 @@ static double *svg_path(const char *svg, size_t *count, int *closed)
         char *end;
         double x = strtod(p, &end);
         assert_true(end > p);
-        if (n == cap)
-            v = realloc(v, (cap *= 2) * sizeof(double));
+        if (n == cap) {
+            double *g = realloc(v, (cap *= 2) * sizeof(double));
+            assert_non_null(g);
+            v = g;
+        }
         v[n++] = x;
         p = end;
     }
@@ -382,8 +388,7 @@ static void test_svg_order1_exact(void **state)
                                       3 * y * x * x * b[4 + c] + x * x * x * b[6 + c];
                     double want = tab.v[(s * Q + (size_t)q) * tab.cols + 1 + (size_t)c];
                     if (!(fabsl(val - want) <= 1e-12L * scale))
-                        fail_msg("segment %zu q %d: Bezier %.17Lg, sample %.17g", s, q, val,
-                                 want);
+                        fail_msg("segment %zu q %d: Bezier %.17Lg, sample %.17g", s, q, val, want);
                 }
             }
         }
@@ -682,10 +687,14 @@ static void test_measure(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_json_npy_round_trip), cmocka_unit_test(test_functional_graph),
-        cmocka_unit_test(test_svg_order1_exact),    cmocka_unit_test(test_svg_order2_tolerance),
-        cmocka_unit_test(test_errors),              cmocka_unit_test(test_sample_extrapolate),
-        cmocka_unit_test(test_cut),                 cmocka_unit_test(test_measure),
+        cmocka_unit_test(test_json_npy_round_trip),
+        cmocka_unit_test(test_functional_graph),
+        cmocka_unit_test(test_svg_order1_exact),
+        cmocka_unit_test(test_svg_order2_tolerance),
+        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_sample_extrapolate),
+        cmocka_unit_test(test_cut),
+        cmocka_unit_test(test_measure),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }
