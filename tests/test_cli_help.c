@@ -7,7 +7,9 @@
  */
 #include "test_cli_support.h"
 
-static const char *const commands[] = {"fit", "sample", "plot", "demo", "info"};
+static const char *const commands[] = {"fit",  "sample", "plot", "demo",
+                                       "info", "export", "cut",  "measure"};
+#define NCMD (sizeof commands / sizeof commands[0])
 
 /* The man page's text with groff's escapes of '-' undone. */
 static char *man_text(void)
@@ -64,14 +66,14 @@ static void test_help(void **state)
     assert_true(strncmp(r.out, "Usage: l1spline COMMAND", 23) == 0);
     assert_non_null(strstr(r.out, "Examples:\n"));
     assert_string_equal(r.err, "");
-    for (size_t k = 0; k < 5; k++) { /* every command is listed */
+    for (size_t k = 0; k < NCMD; k++) { /* every command is listed */
         char line[32];
         snprintf(line, sizeof line, "\n  %s ", commands[k]);
         assert_non_null(strstr(r.out, line));
     }
     options_documented(r.out, man, "--help");
     tc_free(&r);
-    for (size_t k = 0; k < 5; k++) {
+    for (size_t k = 0; k < NCMD; k++) {
         char usage[64];
         snprintf(usage, sizeof usage, "Usage: l1spline %s", commands[k]);
         TC_RUN(&r, commands[k], "--help");
