@@ -258,8 +258,8 @@ static void test_bad_usage(void **state)
     tc_free(&r);
     tc_run_io(&r, NULL, NULL, (const char *const[]){NULL});
     assert_int_equal(r.status, 2);
-    assert_string_equal(r.err, "l1spline: missing command: fit, sample, plot, demo or info (see "
-                               "'l1spline --help')\n");
+    assert_string_equal(r.err, "l1spline: missing command: fit, sample, plot, export, cut, "
+                               "measure, demo or info (see 'l1spline --help')\n");
     tc_free(&r);
     TC_RUN(&r, "fit", in, "other.csv");
     assert_int_equal(r.status, 2);
@@ -719,13 +719,14 @@ static void test_help_version_info_demo(void **state)
     assert_true(strncmp(r.out, "l1spline ", 9) == 0);
     assert_non_null(strstr(r.out, want));
     tc_free(&r);
-    static const char *const cmds[] = {"fit", "sample", "plot", "demo", "info"};
+    static const char *const cmds[] = {"fit",  "sample", "plot", "demo",
+                                       "info", "export", "cut",  "measure"};
     TC_RUN(&r, "--help");
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "Usage: l1spline", 15) == 0);
     assert_non_null(strstr(r.out, "Example"));
     tc_free(&r);
-    for (size_t k = 0; k < 5; k++) {
+    for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++) {
         TC_RUN(&r, cmds[k], "--help");
         assert_int_equal(r.status, 0);
         assert_non_null(strstr(r.out, "Usage: l1spline"));

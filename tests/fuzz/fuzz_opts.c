@@ -18,8 +18,9 @@
 
 enum { MAX_ARGS = 48 };
 
-static const int commands[] = {CLI_CMD_FIT, CLI_CMD_SAMPLE, CLI_CMD_PLOT, CLI_CMD_DEMO};
-static const char *const names[] = {"fit", "sample", "plot", "demo"};
+static const int commands[] = {CLI_CMD_FIT,    CLI_CMD_SAMPLE, CLI_CMD_PLOT,   CLI_CMD_DEMO,
+                               CLI_CMD_EXPORT, CLI_CMD_CUT,    CLI_CMD_MEASURE};
+static const char *const names[] = {"fit", "sample", "plot", "demo", "export", "cut", "measure"};
 
 /* Splits the bytes after the first into argv (the parser may permute it). */
 static int split(const uint8_t *data, size_t size, char *buf, char **argv)
@@ -48,13 +49,20 @@ static void check_rules(int cmd, const cli_opts *o)
         abort();
     if (o->zoom_set && !(o->zoom[0] < o->zoom[1] && o->zoom[2] < o->zoom[3]))
         abort();
+    if (cmd == CLI_CMD_CUT && (!o->coord || !o->value_set))
+        abort();
+    if (cmd == CLI_CMD_MEASURE && o->from_set && o->to_set && !(o->from <= o->to))
+        abort();
+    if (cmd == CLI_CMD_SAMPLE && o->extrapolate != L1S_EXTRAPOLATE_ERROR &&
+        o->by == L1S_BY_ARCLENGTH)
+        abort();
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size < 1 || size > 4096)
         return 0;
-    int which = data[0] % 4, cmd = commands[which];
+    int which = data[0] % (int)(sizeof commands / sizeof commands[0]), cmd = commands[which];
     char *buf = malloc(size), *buf2 = malloc(size);
     char *argv[MAX_ARGS + 1], *argv2[MAX_ARGS + 1];
     if (!buf || !buf2)
