@@ -463,8 +463,18 @@ size_t l1s_curve_find_seg(const l1s_curve *cv, double x, size_t hint)
  * + c] 2^ex[j d + c] (a mantissa that cannot have overflowed or
  * underflowed, for curvature) and out[c] is the position.
  */
-static void eval_seg(const l1s_curve *cv, size_t seg, double r, double s, int k, int nd,
-                     double *out, int *ex)
+#if defined(__GNUC__)
+#define EVAL_INLINE inline __attribute__((always_inline))
+#define EVAL_NOINLINE __attribute__((noinline))
+#else
+#define EVAL_INLINE inline
+#define EVAL_NOINLINE
+#endif
+
+/* Inlined into eval_at with k = 0, so the inside evaluation pays nothing
+ * for the scaled pair of extrapolation. */
+static EVAL_INLINE void eval_seg(const l1s_curve *cv, size_t seg, double r, double s, int k, int nd,
+                                 double *out, int *ex)
 {
     size_t d = cv->d, width = (size_t)cv->deg + 1;
     int q = cv->du_exp[seg];
@@ -526,6 +536,13 @@ static void eval_seg(const l1s_curve *cv, size_t seg, double r, double s, int k,
     }
 }
 
+/* eval_seg out of line, for extrapolation (rare: kept out of the loops). */
+static EVAL_NOINLINE void eval_seg_outside(const l1s_curve *cv, size_t seg, double r, double s,
+                                           int k, int nd, double *out, int *ex)
+{
+    eval_seg(cv, seg, r, s, k, nd, out, ex);
+}
+
 /* Position and derivatives 0..nd at x in segment seg (eval_seg). */
 static void eval_at(const l1s_curve *cv, size_t seg, double x, int nd, double *out, int *ex)
 {
@@ -563,7 +580,7 @@ l1s_extrapolate l1s_curve_extrapolate(const l1s_curve *curve)
  * is ERROR. EXTEND: the end segment's polynomial at its local variable s <
  * 0 or s > 1. CLAMP: the end point, derivatives 0.
  */
-static int eval_outside(const l1s_curve *cv, double t, int nd, double *out, int *ex)
+static EVAL_NOINLINE int eval_outside(const l1s_curve *cv, double t, int nd, double *out, int *ex)
 {
     if (!isfinite(t) || cv->extrapolate == L1S_EXTRAPOLATE_ERROR)
         return 0;
@@ -588,11 +605,11 @@ static int eval_outside(const l1s_curve *cv, double t, int nd, double *out, int 
     long es = (long)eo - (long)cv->du_exp[seg];
     double s = es < 1000 && es > -1000 ? l1s_mul_pow2(sm, (int)es) : (es > 0 ? INFINITY : 0.0);
     if (fabs(s) < EXTEND_PLAIN) {
-        eval_seg(cv, seg, 1.0 - s, s, 0, nd, out, ex);
+        eval_seg_outside(cv, seg, 1.0 - s, s, 0, nd, out, ex);
     } else {
         /* (r, s) 2^-es = (2^-es - sm, sm); es is at most a few thousand. */
         int k = (int)es;
-        eval_seg(cv, seg, l1s_mul_pow2(1.0, -k) - sm, sm, k, nd, out, ex);
+        eval_seg_outside(cv, seg, l1s_mul_pow2(1.0, -k) - sm, sm, k, nd, out, ex);
     }
     return 1;
 }
