@@ -7,11 +7,17 @@
  *
  * B-spline control points by blossoming: the control point of the knots
  * (u_{i-1}^a, u_i^{K+1}, u_{i+1}^b), a + b = K, is the polar form of either
- * segment next to u_i at those arguments. Each is taken from the segment
- * whose foreign knot is the nearer (the ratio of the lengths is at most 1),
- * so it is an affine combination of that segment's Bezier points with
- * weights bounded by 2^K: no error carries from one knot to the next, as it
- * would in a chain of knot removals from the Bezier form.
+ * segment next to u_i at those arguments: of the right segment, a de
+ * Casteljau levels at its variable's value x = -du_{i-1} / du_i of
+ * u_{i-1}, or of the left one, b levels at 1 + du_i / du_{i-1}. Outside
+ * [0, 1] a level's weights sum to |1 - x| + |x| in magnitude, so rounding
+ * grows as that to the power of the levels; each control point is taken
+ * from the side where that growth is the smaller (computed by products, so
+ * the choice is the same on every machine). With equal lengths that is at
+ * most 3^(K/2) rather than 3^(K-1) for one fixed side (at K = 16, errors of
+ * 1e-15 of the curve's size instead of 1e-11). No error carries from one
+ * knot to the next, as it would in a chain of knot removals from the
+ * Bezier form.
  */
 #include <math.h>
 #include <stdint.h>
@@ -102,20 +108,29 @@ l1s_status l1s_curve_bspline(const l1s_curve *curve, double *knots, size_t *nkno
     for (size_t i = 0; i <= nseg; i++) {
         /* Knot i's K+1 control points: knots (u_{i-1}^a, u_i^{K+1},
          * u_{i+1}^b), a = K - r, b = r. */
-        int right_nearer = 0;
         double lambda = 0.0, mu = 0.0;
+        /* Growth of rounding per level on each side (see the top). */
+        double grow_right = 1.0, grow_left = 1.0;
         if (i > 0 && i < nseg) {
             int ql, qr;
             double ml = l1s_split_diff(curve->u[i - 1], curve->u[i], &ql);
             double mr = l1s_split_diff(curve->u[i], curve->u[i + 1], &qr);
-            right_nearer = ql < qr || (ql == qr && ml <= mr);
-            /* The left knot in the right segment's variable (in [-1, 0)),
-             * or the right knot in the left segment's (in (1, 2)). */
+            /* The left knot in the right segment's variable (< 0), and the
+             * right knot in the left segment's (> 1). */
             lambda = -l1s_mul_pow2(ml / mr, ql - qr);
             mu = 1.0 + l1s_mul_pow2(mr / ml, qr - ql);
+            grow_right = 1.0 - 2.0 * lambda;
+            grow_left = 2.0 * mu - 1.0;
         }
         for (int r = 0; r <= K; r++) {
             int a = K - r, b = r;
+            /* grow_right^a against grow_left^b (inf: never chosen). */
+            double gr = 1.0, gl = 1.0;
+            for (int k = 0; k < a; k++)
+                gr *= grow_right;
+            for (int k = 0; k < b; k++)
+                gl *= grow_left;
+            int right_nearer = gr <= gl;
             double *dst = ctrl + (i * k1 + (size_t)r) * d;
             for (size_t c = 0; c < d; c++) {
                 double v;

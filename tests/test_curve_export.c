@@ -172,6 +172,26 @@ static void test_uneven_knots(void **state)
             }
 }
 
+/* High orders (degree up to 33): every blossom is taken from the side
+ * where rounding grows the less, so the B-spline stays within 1e-12 of the
+ * curve's size (one fixed side gave 1.5e-11 at K = 16 on equal chords). */
+static void test_high_orders(void **state)
+{
+    (void)state;
+    curve_rng r = {1616};
+    static const int orders[] = {8, 12, 16};
+    for (size_t k = 0; k < 3; k++)
+        for (size_t d = 2; d <= 3; d++)
+            for (int closed = 0; closed <= 1; closed++) {
+                l1s_curve *cv = fitted_curve(&r, 40, d, orders[k], closed);
+                check_bspline(cv, &r);
+                l1s_curve_free(cv);
+                cv = uneven_curve(&r, 30, d, orders[k], closed);
+                check_bspline(cv, &r);
+                l1s_curve_free(cv);
+            }
+}
+
 /* Two knots: one segment, the B-spline is the Bezier segment itself. */
 static void test_single_segment(void **state)
 {
@@ -207,6 +227,7 @@ int main(void)
         cmocka_unit_test(test_fitted),
         cmocka_unit_test(test_uneven_knots),
         cmocka_unit_test(test_single_segment),
+        cmocka_unit_test(test_high_orders),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
