@@ -3,7 +3,7 @@
 """l1spline export to DXF, read back by ezdxf (Debian python3-ezdxf): the
 SPLINE entity evaluated by ezdxf's own B-spline code must equal `l1spline
 sample` at the same parameters to 1e-12 of the curve's size, for 2-D and
-3-D curves, orders 1 to 4 (degree 3 to 9), open and closed; the document
+3-D curves, orders 1 to 4, 8 and 16 (degree 3 to 33), open and closed; the document
 passes ezdxf's audit. Exit 77 (ctest: skipped) when ezdxf is missing.
 
 Usage: test_export_dxf.py L1SPLINE_BINARY"""
@@ -85,7 +85,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         n = 0
         for d in (2, 3):
-            for order in (1, 2, 3, 4):
+            for order in (1, 2, 3, 4, 8, 16):
                 for closed in (False, True):
                     rel = check(tmp, d, order, closed)
                     n += 1
