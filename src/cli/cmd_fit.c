@@ -45,12 +45,19 @@ typedef struct fit_rows {
     const double *deriv; /* K blocks of rows x dim */
     size_t rows, dim;
     int order;
+    int closing;       /* one more row: the closing repeat of a closed curve */
+    double period_end; /* its parameter */
 } fit_rows;
 
 static void fit_row(const void *ctx, size_t r, double *vals)
 {
     const fit_rows *f = ctx;
     size_t dim = f->dim, block = f->rows * dim;
+    if (r == f->rows) { /* the closing repeat: row 0 where the period ends */
+        fit_row(ctx, 0, vals);
+        vals[0] = f->period_end;
+        return;
+    }
     vals[0] = f->u[r];
     memcpy(vals + 1, f->d0 + (f->kept ? f->kept[r] : r) * dim, dim * sizeof(double));
     for (int j = 1; j <= f->order; j++)
@@ -65,6 +72,35 @@ typedef struct batch {
     size_t *kept;
     fit_rows rows;
 } batch;
+
+/* A closed curve's rows end with the closing repeat, whose parameter is
+ * where the period ends (so that the fit can be read back: fitfile.h).
+ * When the input had none, the row is added: the first row again at
+ * u[last] + the closing step, the library's own sum (l1s_steps). */
+static int close_rows(batch *b, const l1s_options *lib)
+{
+    fit_rows *f = &b->rows;
+    size_t dim = f->dim, last = f->rows - 1;
+    if (!b->o->closed || b->o->functional)
+        return CLI_OK;
+    const double *p0 = f->d0 + (f->kept ? f->kept[0] : 0) * dim;
+    const double *pl = f->d0 + (f->kept ? f->kept[last] : last) * dim;
+    size_t c = 0;
+    while (c < dim && pl[c] == p0[c])
+        c++;
+    if (c == dim)
+        return CLI_OK;
+    double *ends = malloc(2 * dim * sizeof(double)), du;
+    if (!ends)
+        return CLI_INTERNAL;
+    memcpy(ends, pl, dim * sizeof(double));
+    memcpy(ends + dim, p0, dim * sizeof(double));
+    l1s_steps(2, dim, ends, lib->param, &du);
+    free(ends);
+    f->closing = 1;
+    f->period_end = f->u[last] + du;
+    return CLI_OK;
+}
 
 /* The library fit of the loaded data into b->rows. */
 static int batch_fit(batch *b, cli_progress *prog)
@@ -97,8 +133,8 @@ static int batch_fit(batch *b, cli_progress *prog)
     cli_progress_end(prog);
     if (st != L1S_OK)
         return cli_fit_failed(o, dt, st, &rep, &m);
-    b->rows =
-        (fit_rows){o->functional ? dt->x : b->u, dt->y, NULL, b->deriv, rep.points, dim, o->order};
+    b->rows = (fit_rows){
+        o->functional ? dt->x : b->u, dt->y, NULL, b->deriv, rep.points, dim, o->order, 0, 0};
     /* D^0 of the rows written: the input rows the library kept. */
     if (!o->functional && rep.dropped) {
         size_t count = 0;
@@ -113,6 +149,8 @@ static int batch_fit(batch *b, cli_progress *prog)
         }
         b->rows.kept = b->kept;
     }
+    if (close_rows(b, &lib) != CLI_OK)
+        goto nomem;
     dropped_note(o, rep.dropped);
     return CLI_OK;
 nomem:
@@ -131,12 +169,13 @@ static int batch_write(batch *b, cli_format ofmt, cli_out *out, cli_progress *pr
     }
     char what[600];
     snprintf(what, sizeof what, "writing %s", shown(o->output));
-    cli_progress_begin(prog, what, (double)b->rows.rows, CLI_UNIT_ROWS);
+    size_t rows = b->rows.rows + (size_t)b->rows.closing;
+    cli_progress_begin(prog, what, (double)rows, CLI_UNIT_ROWS);
     cli_writer w;
-    int rc = cli_writer_begin(&w, out, ofmt, nnames, (const char *const *)names, b->rows.rows,
+    int rc = cli_writer_begin(&w, out, ofmt, nnames, (const char *const *)names, rows,
                               cli_threads(o), prog);
     if (rc == CLI_OK)
-        rc = cli_writer_rows(&w, b->rows.rows, fit_row, &b->rows);
+        rc = cli_writer_rows(&w, rows, fit_row, &b->rows);
     if (rc == CLI_OK)
         rc = cli_writer_end(&w);
     cli_progress_end(prog);

@@ -118,14 +118,16 @@ int cli_cmd_plot(int argc, char **argv)
 
     cli_plot pl;
     char title[512], l1[128], gl[128];
-    describe(l1, sizeof l1, o.method, o.order);
+    describe(l1, sizeof l1, o.method, l1s_curve_order(curve)); /* a saved fit's own order */
     describe_plot(&pl, &o, &dt, curve, l1);
     if ((o.compare & CLI_COMPARE_CUBIC) && (rc = add_cubic(&pl, &o, curve, &cubic, prog)) != CLI_OK)
         goto end;
     if (o.compare & CLI_COMPARE_GLOBAL) {
         cli_opts g = o;
-        g.method = o.order >= 2 ? CLI_METHOD_GLOBAL_C2 : CLI_METHOD_GLOBAL_C1;
-        g.order = o.order >= 2 ? 2 : 1;
+        int K = l1s_curve_order(curve);
+        g.method = K >= 2 ? CLI_METHOD_GLOBAL_C2 : CLI_METHOD_GLOBAL_C1;
+        g.order = K >= 2 ? 2 : 1;
+        g.from_fit = -1; /* a saved fit's points are refitted */
         g.command = "plot --compare global";
         g.quiet = 1;
         describe(gl, sizeof gl, g.method, g.order);

@@ -2,7 +2,9 @@
 /*
  * l1spline sample: builds the spline and evaluates it at --count uniform
  * samples (in parameter or arc length), every --step S, or at the values of
- * an --at file; rows of u, position, derivatives 1..J, curvature.
+ * an --at file; rows of u, position, derivatives 1..J, curvature and, by
+ * arc length, the arc length. The curve is fitted, or built from a saved
+ * fit (fitfile.h).
  */
 #include <math.h>
 #include <stdint.h>
@@ -61,7 +63,7 @@ static double arclen_param(const arclen *a, double s)
 }
 
 typedef struct sample_rows {
-    const double *t, *out, *kappa;
+    const double *t, *out, *kappa, *len;
     size_t dim;
     int derivs;
 } sample_rows;
@@ -73,7 +75,9 @@ static void sample_row(const void *ctx, size_t r, double *vals)
     vals[0] = s->t[r];
     memcpy(vals + 1, s->out + r * w, w * sizeof(double));
     if (s->kappa)
-        vals[1 + w] = s->kappa[r];
+        vals[1 + w++] = s->kappa[r];
+    if (s->len)
+        vals[1 + w] = s->len[r];
 }
 
 /* Curvature of the graph x -> (x, y(x)) of functional data, from y' and
@@ -99,6 +103,8 @@ typedef struct sampler {
     size_t dim;
     int nd; /* derivatives evaluated: --derivs, at least 2 for a graph's curvature */
     double *t, *out, *kappa;
+    double *len;  /* --by arclength: the arc length of every sample (a column) */
+    double *targ; /* --step by arc length: len clamped to [0, L] */
     cli_out *out_file;
     cli_format fmt;
     const cli_data *dt;
@@ -108,11 +114,31 @@ typedef struct sampler {
     size_t chunk; /* samples per chunk */
 } sampler;
 
+/* names (n of them) and the arc length column after them; NULL (names
+ * freed) when out of memory. */
+static char **with_arclength(char **names, size_t *n)
+{
+    char **more = realloc(names, (*n + 1) * sizeof *names);
+    if (!more) {
+        cli_names_free(names, *n);
+        return NULL;
+    }
+    if (!(more[*n] = malloc(sizeof "arclength"))) {
+        cli_names_free(more, *n);
+        return NULL;
+    }
+    memcpy(more[*n], "arclength", sizeof "arclength");
+    (*n)++;
+    return more;
+}
+
 /* The table's header, once the number of samples is known. */
 static int begin(sampler *s, size_t count)
 {
     size_t n;
     char **names = cli_output_names(s->dt, s->o->derivs, s->o->curvature, &n);
+    if (names && s->o->by == L1S_BY_ARCLENGTH)
+        names = with_arclength(names, &n);
     if (!names) {
         cli_error("out of memory");
         return CLI_INTERNAL;
@@ -149,7 +175,9 @@ static int emit(sampler *s, size_t count)
     if (have != want)
         for (size_t k = 0; k < count; k++)
             memmove(s->out + k * want, s->out + k * have, want * sizeof(double));
-    sample_rows r = {s->t, s->out, o->curvature ? s->kappa : NULL, dim, o->derivs};
+    sample_rows r = {
+        s->t, s->out,   o->curvature ? s->kappa : NULL, o->by == L1S_BY_ARCLENGTH ? s->len : NULL,
+        dim,  o->derivs};
     return cli_writer_rows(&s->w, count, sample_row, &r);
 }
 
@@ -190,7 +218,8 @@ static int check_count_memory(const cli_opts *o)
  * binary. */
 static int check_output_room(const sampler *s, size_t count, const char *option)
 {
-    size_t ncols = 1 + ((size_t)s->o->derivs + 1) * s->dim + (s->o->curvature ? 1 : 0);
+    size_t ncols = 1 + ((size_t)s->o->derivs + 1) * s->dim + (s->o->curvature ? 1 : 0) +
+                   (s->o->by == L1S_BY_ARCLENGTH ? 1 : 0);
     double least = (double)count * (double)ncols * (s->fmt == CLI_FMT_CSV ? 2.0 : 8.0);
     uint64_t room = cli_out_room(s->out_file);
     if (room == UINT64_MAX || least <= (double)room)
@@ -203,23 +232,11 @@ static int check_output_room(const sampler *s, size_t count, const char *option)
     return CLI_INPUT;
 }
 
-/* Writes the samples t[0..count) (chunk by chunk). */
-static int emit_all(sampler *s, const double *t, size_t count)
-{
-    double *keep = s->t;
-    int rc = CLI_OK;
-    for (size_t k = 0; k < count && rc == CLI_OK; k += s->chunk) {
-        size_t here = count - k < s->chunk ? count - k : s->chunk;
-        s->t = (double *)t + k;
-        rc = emit(s, here);
-    }
-    s->t = keep;
-    return rc;
-}
-
+/* --count: the library's samples, written chunk by chunk; by arc length
+ * with the arc length each was placed at, k L / (M - 1) (closed: k L / M;
+ * the last of an open curve L itself). */
 static int run_count(sampler *s, const arclen *a)
 {
-    (void)a;
     size_t count = s->o->count; /* its memory and room were checked before the fit */
     int rc = CLI_OK;
     double *t = malloc(count * sizeof(double));
@@ -234,18 +251,50 @@ static int run_count(sampler *s, const arclen *a)
     } else if (st != L1S_OK) {
         cli_error("sample: %s", l1s_status_message(st));
         rc = st == L1S_ERR_NOMEM ? CLI_INTERNAL : CLI_INPUT;
-    } else if ((rc = begin(s, count)) == CLI_OK) {
-        rc = emit_all(s, t, count);
+    } else {
+        rc = begin(s, count);
     }
+    double *keep = s->t;
+    size_t den = l1s_curve_closed(s->curve) ? count : count - 1;
+    for (size_t k = 0; k < count && rc == CLI_OK; k += s->chunk) {
+        size_t here = count - k < s->chunk ? count - k : s->chunk;
+        s->t = t + k;
+        for (size_t i = 0; i < here && s->o->by == L1S_BY_ARCLENGTH; i++) {
+            double v = a->total * ((double)(k + i) / (double)den);
+            s->len[i] = v < a->total ? v : a->total;
+        }
+        rc = emit(s, here);
+    }
+    s->t = keep;
     free(t);
     return rc;
+}
+
+/* --step by arc length: the parameters at arc lengths len[0..count)
+ * (each k S, inside [0, L] but for rounding): the start at 0, the end at
+ * L and beyond, else l1s_curve_param_at_length (one call a chunk). */
+static int step_params(sampler *s, const arclen *a, size_t count)
+{
+    for (size_t i = 0; i < count; i++)
+        s->targ[i] = s->len[i] < a->total ? s->len[i] : a->total;
+    if (l1s_curve_param_at_length(s->curve, count, s->targ, s->t, NULL) != L1S_OK) {
+        cli_error("sample: arc length failed");
+        return CLI_INTERNAL;
+    }
+    for (size_t i = 0; i < count; i++)
+        if (s->len[i] <= 0)
+            s->t[i] = l1s_curve_start(s->curve);
+        else if (s->len[i] >= a->total)
+            s->t[i] = l1s_curve_end(s->curve);
+    return CLI_OK;
 }
 
 static int run_step(sampler *s, const arclen *a)
 {
     int closed = l1s_curve_closed(s->curve);
     double start = l1s_curve_start(s->curve), end = l1s_curve_end(s->curve);
-    double span = s->o->by == L1S_BY_ARCLENGTH ? a->total : end - start;
+    int by_len = s->o->by == L1S_BY_ARCLENGTH;
+    double span = by_len ? a->total : end - start;
     double step = s->o->step, q = span / step;
     if (!(q < 1e12)) {
         cli_error("--step: %g gives more than 1e12 samples", step);
@@ -262,12 +311,15 @@ static int run_step(sampler *s, const arclen *a)
         size_t here = count - k < s->chunk ? count - k : s->chunk;
         for (size_t i = 0; i < here; i++) {
             double v = (double)(k + i) * step;
-            if (s->o->by == L1S_BY_ARCLENGTH)
-                s->t[i] = arclen_param(a, v);
+            if (by_len)
+                s->len[i] = v;
             else
                 s->t[i] = start + v > end ? end : start + v;
         }
-        rc = emit(s, here);
+        if (by_len)
+            rc = step_params(s, a, here);
+        if (rc == CLI_OK)
+            rc = emit(s, here);
     }
     return rc;
 }
@@ -313,6 +365,7 @@ static int run_at(sampler *s, const arclen *a)
         for (size_t i = 0; i < here; i++) {
             double x = v[k + i];
             if (by_len) {
+                s->len[i] = x;
                 if (closed && a->total > 0)
                     x -= floor(x / a->total) * a->total;
                 x = arclen_param(a, x);
@@ -336,10 +389,24 @@ static int sampler_buffers(sampler *s)
     s->t = malloc(s->chunk * sizeof(double));
     s->out = malloc(s->chunk * width * sizeof(double));
     s->kappa = malloc(s->chunk * sizeof(double));
-    if (s->t && s->out && s->kappa)
+    s->len = malloc(s->chunk * sizeof(double));
+    s->targ = malloc(s->chunk * sizeof(double));
+    if (s->t && s->out && s->kappa && s->len && s->targ)
         return CLI_OK;
     cli_error("out of memory");
     return CLI_INTERNAL;
+}
+
+/* --derivs J <= 2K + 1, once K is known (a saved fit's header may give
+ * it; the other cases were checked with the options). */
+static int check_derivs(const cli_opts *o, const cli_data *dt)
+{
+    int K = dt->fitted ? dt->order : o->order;
+    if (o->derivs <= 2 * K + 1)
+        return CLI_OK;
+    cli_error("--derivs: at most 2K+1 = %d for %s %d, got %d", 2 * K + 1,
+              dt->fitted ? "the saved fit's order" : "--order", K, o->derivs);
+    return CLI_INPUT;
 }
 
 /* Fits the loaded data and writes the samples. */
@@ -357,8 +424,7 @@ static int sample_curve(sampler *s)
         s->nd = 2;
     if ((rc = sampler_buffers(s)) != CLI_OK)
         goto end;
-    if (o->by == L1S_BY_ARCLENGTH && o->mode != CLI_SAMPLE_COUNT &&
-        (rc = arclen_init(&a, curve)) != CLI_OK) {
+    if (o->by == L1S_BY_ARCLENGTH && (rc = arclen_init(&a, curve)) != CLI_OK) {
         cli_error("sample: arc length failed");
         goto end;
     }
@@ -373,6 +439,8 @@ end:
     free(s->t);
     free(s->out);
     free(s->kappa);
+    free(s->len);
+    free(s->targ);
     l1s_curve_free(curve);
     return rc;
 }
@@ -395,7 +463,9 @@ int cli_cmd_sample(int argc, char **argv)
         return rc;
     cli_progress *prog = cli_progress_new(&o);
     cli_data dt;
-    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK) {
+    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK && (rc = check_derivs(&o, &dt)) != CLI_OK) {
+        cli_data_free(&dt);
+    } else if (rc == CLI_OK) {
         sampler s = {.o = &o,
                      .dim = dt.dim,
                      .nd = o.derivs,

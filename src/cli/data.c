@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "data.h"
+#include "fitfile.h"
 #include "fitmsg.h"
 
 static char *dup_str(const char *s)
@@ -77,6 +78,12 @@ int cli_data_load(const cli_opts *o, cli_data *dt, cli_progress *prog)
             cli_error_at(t->name, 1, 1, "no data: the input is empty");
         goto fail;
     }
+    int taken = 0;
+    if ((rc = cli_fitfile_take(o, dt, &taken)) != CLI_OK)
+        goto fail;
+    if (taken)
+        return CLI_OK;
+    rc = CLI_INPUT;
     if (o->functional && t->cols < 2) {
         if (t->binary)
             cli_error("%s: functional data need an x column and at least one y column, found 1 "
@@ -133,6 +140,8 @@ void cli_data_free(cli_data *dt)
 {
     cli_names_free(dt->names, dt->dim + 1);
     free(dt->x);
+    free(dt->u);
+    free(dt->derivs);
     cli_values_free(dt->y, dt->map, dt->map_len);
     cli_table_free(&dt->t);
     memset(dt, 0, sizeof *dt);
@@ -244,6 +253,10 @@ fail:
 int cli_fit_curve(const cli_opts *o, cli_data *dt, l1s_curve **curve, l1s_report *rep,
                   cli_progress *prog)
 {
+    if (dt->fitted && o->from_fit >= 0) {
+        *rep = (l1s_report){0, 0, dt->n, 0};
+        return cli_fitfile_curve(o, dt, curve, prog);
+    }
     l1s_options lib;
     cli_lib_options(o, &lib);
     cli_method m;

@@ -21,6 +21,12 @@ typedef struct cli_data {
     char **names; /* 1 + dim column names: parameter (x or u), then values */
     void *map;    /* y lies in this mapping of the input (see cli_table) */
     size_t map_len;
+    /* A saved fit as input (fitfile.h): the Hermite data of the spline. */
+    int fitted;     /* the input is a saved fit: the fields below are set */
+    int order;      /* its K */
+    size_t knots;   /* n, or n - 1 for a closed fit (its closing repeat) */
+    double *u;      /* n parameters: the knots', then (closed) the period end */
+    double *derivs; /* K + 1 blocks of knots x dim: D^0..D^K */
 } cli_data;
 
 /* Column names for data of `dim` values: header names where there are
@@ -44,7 +50,9 @@ int cli_fit_failed(const cli_opts *o, const cli_data *data, l1s_status st, const
 char **cli_output_names(const cli_data *dt, int derivs, int curvature, size_t *n);
 
 /* Fits the curve of o's data (functional or parametric): *curve; on
- * failure the diagnostic is printed. */
+ * failure the diagnostic is printed. A saved fit (dt->fitted) is not
+ * refitted but built from its derivatives, unless o->from_fit < 0 (a
+ * comparison's refit of the same points). */
 int cli_fit_curve(const cli_opts *o, cli_data *dt, l1s_curve **curve, l1s_report *rep,
                   cli_progress *prog);
 

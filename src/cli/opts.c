@@ -367,6 +367,8 @@ static const cli_optdef sample_opts[] = {
     VALUE("by", 0, set_by),
     VALUE("derivs", 0, set_derivs),
     FLAG("curvature", curvature, 1),
+    FLAG("from-fit", from_fit, 1),
+    FLAG("no-from-fit", from_fit, -1),
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -380,6 +382,8 @@ static const cli_optdef plot_opts[] = {
     {"title", 0, required_argument, set_string, offsetof(cli_opts, title), 0},
     {"xlabel", 0, required_argument, set_string, offsetof(cli_opts, xlabel), 0},
     {"ylabel", 0, required_argument, set_string, offsetof(cli_opts, ylabel), 0},
+    FLAG("from-fit", from_fit, 1),
+    FLAG("no-from-fit", from_fit, -1),
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -417,6 +421,8 @@ void cli_opts_init(cli_opts *o, const char *command)
     o->plane[1] = 1;
     o->points = 1000000;
     o->outdir = "l1spline-demo";
+    /* fit reads points, never a saved fit */
+    o->from_fit = strcmp(command, "fit") == 0 ? -1 : 0;
 }
 
 /* ---- parsing ---- */
@@ -541,7 +547,9 @@ static int check(int cmd, cli_opts *o)
                   "--help')");
         return CLI_INPUT;
     }
-    if (o->derivs > 2 * o->order + 1) {
+    /* A saved fit's order may come from its header: checked after reading
+     * it (cmd_sample.c) unless --order fixes it. */
+    if ((o->order_set || o->from_fit < 0) && o->derivs > 2 * o->order + 1) {
         cli_error("--derivs: at most 2K+1 = %d for --order %d, got %d", 2 * o->order + 1, o->order,
                   o->derivs);
         return CLI_INPUT;

@@ -47,6 +47,8 @@ typedef struct cli_opts {
     l1s_sample_by by;
     int derivs;
     int curvature; /* sample: a column; plot: the comb */
+    int from_fit;  /* sample, plot: 1 --from-fit, -1 --no-from-fit (and fit:
+                      points only), 0 a saved fit when its CSV header says so */
     /* plot */
     int compare;  /* CLI_COMPARE_* bits */
     int plane[2]; /* coordinate indices drawn (parametric, d >= 3) */
