@@ -482,10 +482,15 @@ static void test_parametric_bits(void **state)
     o.frame = L1S_FRAME_AXES;
     o.closed = 1;
     assert_int_equal(l1s_fit_curve(N, D, p, NULL, &o, u, deriv, &rep), L1S_OK);
-    assert_int_equal(t.rows, rep.points);
-    for (size_t i = 0; i < N; i++)
+    /* The closing repeat follows: the first row where the period ends. */
+    assert_int_equal(t.rows, rep.points + 1);
+    for (size_t i = 0; i <= N; i++)
         for (size_t c = 0; c < D; c++)
-            assert_true(tc_same_bits(t.v[i * t.cols + 1 + D + c], deriv[i * D + c]));
+            assert_true(tc_same_bits(t.v[i * t.cols + 1 + D + c], deriv[(i % N) * D + c]));
+    double chord = 0;
+    for (size_t c = 0; c < D; c++)
+        chord += (p[(N - 1) * D + c] - p[c]) * (p[(N - 1) * D + c] - p[c]);
+    assert_true(fabs(t.v[N * t.cols] - (u[N - 1] + sqrt(chord))) <= 1e-15 * t.v[N * t.cols]);
     table_free(&t);
     tc_free(&r);
 }
@@ -649,16 +654,21 @@ static void test_sample(void **state)
     TC_RUN(&r, "sample", "--count", "6", "--by", "arclength", line);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
-    for (size_t k = 0; k < 6; k++)
-        assert_true(fabs(t.v[k * 3 + 1] - (double)k) < 1e-9);
+    assert_string_equal(t.header, "u,x,y,arclength"); /* the arc length last */
+    for (size_t k = 0; k < 6; k++) {
+        assert_true(fabs(t.v[k * 4 + 1] - (double)k) < 1e-9);
+        assert_true(fabs(t.v[k * 4 + 3] - len * (double)k / 5) < 1e-12 * len);
+    }
     table_free(&t);
     tc_free(&r);
     TC_RUN(&r, "sample", "--step", "1.5", "--by", "arclength", line);
     assert_int_equal(r.status, 0);
     parse_output(r.out, &t);
     assert_int_equal(t.rows, (size_t)floor(len / 1.5) + 1);
-    for (size_t k = 0; k < t.rows; k++)
-        assert_true(fabs(t.v[k * 3 + 1] - 1.5 * (double)k / sqrt(5.0)) < 1e-9);
+    for (size_t k = 0; k < t.rows; k++) {
+        assert_true(fabs(t.v[k * 4 + 1] - 1.5 * (double)k / sqrt(5.0)) < 1e-9);
+        assert_true(t.v[k * 4 + 3] == 1.5 * (double)k); /* exactly k S */
+    }
     table_free(&t);
     tc_free(&r);
 

@@ -44,9 +44,10 @@ void cli_help_main(void)
     "                     global-c2 or global-two-step (L1 C^2 quintic, order 2):\n"               \
     "                     the global methods solve linear programs (GLPK), slowly\n"               \
     "  --closed           closed curve / periodic data. Parametric: the closing\n"                 \
-    "                     repeat of the first point at the end is optional (with\n"                \
-    "                     it, its row repeats the first); functional: the last row\n"              \
-    "                     must repeat the first, one period on\n"                                  \
+    "                     repeat of the first point at the end is optional (fit\n"                 \
+    "                     writes it as the last row either way, where the period\n"                \
+    "                     ends); functional: the last row must repeat the first,\n"                \
+    "                     one period on\n"                                                         \
     "  --frame local|axes parametric window frame (default local: rotation invariant)\n"           \
     "  --drop-duplicates  parametric: drop repeated consecutive points (note on stderr)\n"         \
     "  --threads N        worker threads (default: physical cores or OMP_NUM_THREADS)\n"           \
@@ -87,6 +88,16 @@ void cli_help_fit(void)
           stdout);
 }
 
+#define FROM_FIT_OPTIONS                                                                           \
+    "  --from-fit         INPUT is a saved fit: the rows of 'l1spline fit' (the\n"                 \
+    "                     parameter, then D^0..D^K), built into the spline as they\n"              \
+    "                     are. A CSV whose header names a fit's columns (u, x.., d1_x..,\n"        \
+    "                     .. dK_x..) is one without the flag; without a header (.npy,\n"           \
+    "                     raw) give --order K (raw: --dim is the record, 1 + (K+1) d).\n"          \
+    "                     --closed: the fit ends with its closing repeat (fit writes\n"            \
+    "                     it), --functional as for the fit; other fit options unused\n"            \
+    "  --no-from-fit      INPUT is points, whatever its header\n"
+
 void cli_help_sample(void)
 {
     fputs("Usage: l1spline sample [FIT OPTIONS] (--count M | --step S | --at FILE)\n"
@@ -94,11 +105,18 @@ void cli_help_sample(void)
           "                       [-o OUT] [INPUT | -]\n"
           "\n"
           "Builds the spline and writes rows: the parameter, the position, the\n"
-          "derivatives 1..J and, with --curvature, the curvature (CSV, .npy or raw).\n"
+          "derivatives 1..J, with --curvature the curvature and, with --by arclength,\n"
+          "last, the column 'arclength': the arc length from the start at which the\n"
+          "sample was placed (CSV, .npy or raw).\n"
+          "\n"
+          "The spline comes from the points, or from a saved fit (the output of\n"
+          "'l1spline fit', in any format) without fitting again, to the same bits.\n"
           "\n"
           "Sampling:\n"
           "  --count M          M samples from start to end (closed curves: end excluded)\n"
-          "  --step S           every S from the start (in arc length with --by arclength)\n"
+          "  --step S           every S from the start (in arc length with --by arclength:\n"
+          "                     at arc lengths 0, S, 2S, .. up to the length, exactly\n"
+          "                     these in the arclength column)\n"
           "  --at FILE          at the values in FILE, one a line (parameters, or arc\n"
           "                     lengths with --by arclength); '-' for standard input\n"
           "  --by param|arclength  uniform in the parameter (default) or in arc length\n"
@@ -106,10 +124,13 @@ void cli_help_sample(void)
           "  --curvature        a curvature column (functional: of the graph (x, y(x)))\n"
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
-          "\n"
+          /* the saved fit */
+          FROM_FIT_OPTIONS "\n"
           "Fit options:\n" FIT_OPTIONS "\n"
-          "Example:\n"
-          "  l1spline sample --order 2 --count 1000 --by arclength --curvature path.csv\n",
+          "Examples:\n"
+          "  l1spline sample --order 2 --count 1000 --by arclength --curvature path.csv\n"
+          "  l1spline fit --order 2 -o fit.csv path.csv        (fit once)\n"
+          "  l1spline sample --step 0.1 --by arclength fit.csv (then sample, plot, ...)\n",
           stdout);
 }
 
@@ -141,7 +162,9 @@ void cli_help_plot(void)
           "                     scales the plot area takes the window's shape, blank around\n"
           "  --title T          the title (default: the method, order and point count)\n"
           "  --xlabel X, --ylabel Y  the axis labels (default: the column names)\n"
-          "  -o, --output OUT   write OUT atomically (default: standard output)\n"
+          "  -o, --output OUT   write OUT atomically (default: standard output)\n",
+          stdout);
+    fputs(FROM_FIT_OPTIONS
           "Functional data draw the first value column against x; curves in the plane\n"
           "and in space are drawn with equal scales on both axes.\n"
           "\n"
