@@ -103,7 +103,7 @@ static void check_case(int functional, int closed, int repeat, int K, size_t d)
 {
     size_t n = closed && !functional ? 23 : 24;
     const char *pts = case_points(functional, closed, repeat, n, d);
-    char order[8], derivs[8], rawdim[16];
+    char order[16], derivs[16], rawdim[24];
     snprintf(order, sizeof order, "%d", K);
     snprintf(derivs, sizeof derivs, "%d", K + 1);
     snprintf(rawdim, sizeof rawdim, "%zu", 1 + ((size_t)K + 1) * d);
@@ -137,11 +137,12 @@ static void check_case(int functional, int closed, int repeat, int K, size_t d)
             assert_true(tc_same_bits(t.v[(t.rows - 1) * t.cols + c], t.v[c]));
     tc_table_free(&t);
 
-    const char *modes[][8] = {
+    /* Every mode from the CSV fit; the binary fits (the same values) with
+     * the first two. */
+    const char *modes[][10] = {
         {"--count", "37", "--derivs", derivs, "--curvature", NULL},
-        {"--count", "29", "--by", "arclength", "--derivs", "1", NULL},
-        {"--step", "0.3", "--by", "arclength", "--curvature", NULL},
-        {"--step", "0.21", NULL},
+        {"--step", "0.3", "--by", "arclength", "--derivs", "1", "--curvature", NULL},
+        {"--count", "29", "--by", "arclength", NULL},
     };
     for (size_t m = 0; m < sizeof modes / sizeof *modes; m++) {
         const char *base[24] = {"sample"};
@@ -157,6 +158,10 @@ static void check_case(int functional, int closed, int repeat, int K, size_t d)
         run_with(&got, base, (const char *const[]){fcsv, NULL});
         same_output(&ref, &got, "csv");
         tc_free(&got);
+        if (m >= 2) {
+            tc_free(&ref);
+            continue;
+        }
         run_with(&got, base, (const char *const[]){"--from-fit", "--order", order, fnpy, NULL});
         same_output(&ref, &got, "npy");
         tc_free(&got);
@@ -436,7 +441,7 @@ static void check_arclength(int closed, int K, size_t d)
 {
     const char *pts = case_points(0, closed, 0, 17, d);
     const char *fit = tc_path("afit.csv");
-    char order[8];
+    char order[16];
     snprintf(order, sizeof order, "%d", K);
     tc_result r;
     run_with(&r, (const char *const[]){"fit", "--order", order, "-o", fit, pts, NULL},
