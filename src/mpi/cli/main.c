@@ -358,7 +358,54 @@ typedef struct table {
     size_t rows, dim;
     int order;
     const double *u, *d0, *deriv;
+    const double *extra; /* one more whole row after the rows (the closing repeat), or NULL */
 } table;
+
+/* The closing repeat of a closed curve whose points do not end with it:
+ * the first row (rank 0's) again, at u_last + the closing chord (the
+ * library's step, l1s_steps), as `l1spline fit` adds it. *row (a whole
+ * row, malloc'ed) is set on the rank holding the last row, when the row
+ * is needed; NULL elsewhere. Collective. */
+static int closing_row(run *R, const l1s_options *lib, size_t rows, size_t dim, const double *u,
+                       const double *d0, const double *deriv, double **row)
+{
+    size_t K = (size_t)R->o.order, ncols = 1 + (K + 1) * dim;
+    *row = NULL;
+    double *first = malloc(ncols * sizeof(double)), *ends = malloc(2 * dim * sizeof(double));
+    if (!all_ok(first && ends ? CLI_OK : CLI_INTERNAL)) {
+        free(first);
+        free(ends);
+        SAY(R, "out of memory");
+        return CLI_INTERNAL;
+    }
+    if (R->rank == 0) { /* rank 0 holds row 0: the first point is never dropped */
+        first[0] = u[0];
+        memcpy(first + 1, d0, dim * sizeof(double));
+        for (size_t j = 1; j <= K; j++)
+            memcpy(first + 1 + j * dim, deriv + (j - 1) * rows * dim, dim * sizeof(double));
+    }
+    MPI_Bcast(first, (int)ncols, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    int me = rows > 0 ? R->rank : -1, last = -1;
+    MPI_Allreduce(&me, &last, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (R->rank == last) {
+        const double *pl = d0 + (rows - 1) * dim;
+        size_t c = 0;
+        while (c < dim && pl[c] == first[1 + c])
+            c++;
+        if (c < dim) {
+            double du;
+            memcpy(ends, pl, dim * sizeof(double));
+            memcpy(ends + dim, first + 1, dim * sizeof(double));
+            l1s_steps(2, dim, ends, lib->param, &du);
+            first[0] = u[rows - 1] + du;
+            *row = first;
+            first = NULL;
+        }
+    }
+    free(first);
+    free(ends);
+    return CLI_OK;
+}
 
 /* Writes the table of this rank at global row `first` of `total`, in
  * collective rounds; rank 0 writes the .npy header. */
@@ -382,7 +429,8 @@ static int write_table(run *R, MPI_File out, const table *t, uint64_t first, uin
     }
     size_t per = IO_ROUND / (ncols * sizeof(double));
     per = per ? per : 1;
-    uint64_t mine = (t->rows + per - 1) / per, rounds = 0;
+    size_t nrows = t->rows + (t->extra ? 1 : 0);
+    uint64_t mine = (nrows + per - 1) / per, rounds = 0;
     MPI_Allreduce(&mine, &rounds, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
     double *blk = malloc(per * ncols * sizeof(double));
     if (!all_ok(blk ? CLI_OK : CLI_INTERNAL)) {
@@ -392,11 +440,15 @@ static int write_table(run *R, MPI_File out, const table *t, uint64_t first, uin
     }
     size_t block = t->rows * t->dim;
     for (uint64_t k = 0; k < rounds; k++) {
-        size_t lo = (size_t)k * per, here = lo < t->rows ? t->rows - lo : 0;
+        size_t lo = (size_t)k * per, here = lo < nrows ? nrows - lo : 0;
         here = here < per ? here : per;
         for (size_t i = 0; i < here; i++) {
             double *row = blk + i * ncols;
             size_t r = lo + i;
+            if (r == t->rows) {
+                memcpy(row, t->extra, ncols * sizeof(double));
+                continue;
+            }
             row[0] = t->u[r];
             memcpy(row + 1, t->d0 + r * t->dim, t->dim * sizeof(double));
             for (int j = 1; j <= t->order; j++)
@@ -652,7 +704,13 @@ static int fit_file(run *R)
         rc = CLI_INTERNAL;
         goto free_fail;
     }
-    uint64_t mine = rows, first = 0, total = 0, dropped = 0, mine_dropped = rep.dropped;
+    /* A closed curve's last row is the closing repeat, as fit writes it. */
+    double *closing = NULL;
+    if (o->closed && !o->functional &&
+        (rc = closing_row(R, &lib, rows, dim, u, d0, deriv, &closing)) != CLI_OK)
+        goto free_fail;
+    uint64_t mine = rows + (closing ? 1 : 0), first = 0, total = 0, dropped = 0,
+             mine_dropped = rep.dropped;
     MPI_Exscan(&mine, &first, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
     if (R->rank == 0)
         first = 0;
@@ -661,8 +719,9 @@ static int fit_file(run *R)
     if (o->drop_duplicates && !o->quiet)
         SAY(R, "dropped %" PRIu64 " duplicate point%s", dropped, dropped == 1 ? "" : "s");
     t0 = MPI_Wtime();
-    table t = {rows, dim, o->order, o->functional ? x : u, d0, deriv};
+    table t = {rows, dim, o->order, o->functional ? x : u, d0, deriv, closing};
     rc = write_table(R, out, &t, first, total);
+    free(closing);
     out_open = 0;
     if (MPI_File_close(&out) != MPI_SUCCESS && rc == CLI_OK)
         rc = CLI_INTERNAL;
