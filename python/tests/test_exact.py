@@ -122,6 +122,10 @@ def test_curve_fit_matches_cli(cli, tmp_path, closed):
     cli(*(args + (["--closed"] if closed else [])))
     table = np.load(out)
     u, d = l1spline.fit_curve(p, order=3, closed=closed)
+    if closed:  # the CLI ends a closed fit with its closing repeat: row 0 again
+        assert same_bits(table[-1, 1:], table[0, 1:])
+        assert table[-1, 0] > table[-2, 0]
+        table = table[:-1]
     assert same_bits(table[:, 0], u)
     assert same_bits(table[:, 1:4], p)
     for j in range(1, 4):
