@@ -296,6 +296,23 @@ static void test_recognition(void **state)
     assert_string_equal(r.err, "l1spline: --derivs: at most 2K+1 = 3 for the saved fit's order 1, "
                                "got 4\n");
     tc_free(&r);
+    /* A closed fit read without --closed: read as open, with a note. */
+    const char *ring = tc_write_text("ring.csv", "0,0\n1,0\n1,1\n0,1\n");
+    const char *ring_fit = tc_path("ring_fit.csv");
+    TC_RUN(&r, "fit", "--closed", "-o", ring_fit, ring);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--count", "3", ring_fit);
+    assert_int_equal(r.status, 0);
+    tc_expect_err(&r,
+                  "%s: the saved fit's last row repeats its first in every column: a closed fit? "
+                  "(--closed reads it as one; read as open)",
+                  ring_fit);
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--closed", "--count", "3", ring_fit);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    tc_free(&r);
     /* A header's names with the fit's column count but other names: points. */
     const char *other = tc_write_text("other.csv", "u,x,y,e1_x,e1_y\n0,0,0,1,0\n1,1,0,1,0\n");
     TC_RUN(&r, "sample", "--count", "2", other);

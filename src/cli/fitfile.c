@@ -124,9 +124,18 @@ static int check_rows(const cli_opts *o, const cli_table *t, char *const *names)
                             cli_table_where(t, i - 1, where));
             return CLI_INPUT;
         }
-    if (!o->closed)
-        return CLI_OK;
     const double *last = v + (n - 1) * w;
+    if (!o->closed) {
+        /* Read open, a closed fit would lose its closing segment's shape. */
+        size_t c = 1;
+        while (c < w && last[c] == v[c])
+            c++;
+        if (c == w && !o->quiet)
+            cli_error("%s: the saved fit's last row repeats its first in every column: a closed "
+                      "fit? (--closed reads it as one; read as open)",
+                      t->name);
+        return CLI_OK;
+    }
     for (size_t c = 1; c < w; c++)
         if (last[c] != v[c]) {
             cli_table_error(t, n - 1, c,

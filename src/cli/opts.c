@@ -343,6 +343,10 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
         {"input-format", 0, required_argument, set_format, offsetof(cli_opts, in_fmt), 0},         \
         VALUE("dim", 0, set_dim)
 
+/* Options of the commands that build a curve and may take a saved fit
+ * instead of points (fitfile.h): sample, plot. */
+#define FROM_FIT_OPTS FLAG("from-fit", from_fit, 1), FLAG("no-from-fit", from_fit, -1)
+
 #define OUT_FORMAT_OPT                                                                             \
     {                                                                                              \
         "output-format", 0, required_argument, set_format, offsetof(cli_opts, out_fmt), 0          \
@@ -367,8 +371,7 @@ static const cli_optdef sample_opts[] = {
     VALUE("by", 0, set_by),
     VALUE("derivs", 0, set_derivs),
     FLAG("curvature", curvature, 1),
-    FLAG("from-fit", from_fit, 1),
-    FLAG("no-from-fit", from_fit, -1),
+    FROM_FIT_OPTS,
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -382,8 +385,7 @@ static const cli_optdef plot_opts[] = {
     {"title", 0, required_argument, set_string, offsetof(cli_opts, title), 0},
     {"xlabel", 0, required_argument, set_string, offsetof(cli_opts, xlabel), 0},
     {"ylabel", 0, required_argument, set_string, offsetof(cli_opts, ylabel), 0},
-    FLAG("from-fit", from_fit, 1),
-    FLAG("no-from-fit", from_fit, -1),
+    FROM_FIT_OPTS,
     {NULL, 0, 0, NULL, 0, 0},
 };
 
