@@ -175,9 +175,9 @@ static int emit(sampler *s, size_t count)
     if (have != want)
         for (size_t k = 0; k < count; k++)
             memmove(s->out + k * want, s->out + k * have, want * sizeof(double));
-    sample_rows r = {
-        s->t, s->out,   o->curvature ? s->kappa : NULL, o->by == L1S_BY_ARCLENGTH ? s->len : NULL,
-        dim,  o->derivs};
+    const double *kappa = o->curvature ? s->kappa : NULL;
+    const double *len = o->by == L1S_BY_ARCLENGTH ? s->len : NULL;
+    sample_rows r = {s->t, s->out, kappa, len, dim, o->derivs};
     return cli_writer_rows(&s->w, count, sample_row, &r);
 }
 
