@@ -426,6 +426,10 @@ static int set_to(cli_opts *o, const cli_optdef *d, const char *val)
         {"input-format", 0, required_argument, set_format, offsetof(cli_opts, in_fmt), 0},         \
         VALUE("dim", 0, set_dim), VALUE("param", 0, set_param)
 
+/* Options of the commands that build a curve and may take a saved fit
+ * instead of points (fitfile.h): sample, plot, export, cut, measure. */
+#define FROM_FIT_OPTS FLAG("from-fit", from_fit, 1), FLAG("no-from-fit", from_fit, -1)
+
 #define OUT_FORMAT_OPT                                                                             \
     {                                                                                              \
         "output-format", 0, required_argument, set_format, offsetof(cli_opts, out_fmt), 0          \
@@ -451,12 +455,14 @@ static const cli_optdef sample_opts[] = {
     VALUE("derivs", 0, set_derivs),
     FLAG("curvature", curvature, 1),
     VALUE("extrapolate", 0, set_extrapolate),
+    FROM_FIT_OPTS,
     {NULL, 0, 0, NULL, 0, 0},
 };
 
 static const cli_optdef export_opts[] = {
     COMMON_OPTS,
     CURVE_OPTS,
+    FROM_FIT_OPTS,
     VALUE("export-format", 0, set_export_format),
     VALUE("svg-tolerance", 0, set_svg_tolerance),
     {NULL, 0, 0, NULL, 0, 0},
@@ -465,6 +471,7 @@ static const cli_optdef export_opts[] = {
 static const cli_optdef cut_opts[] = {
     COMMON_OPTS,
     CURVE_OPTS,
+    FROM_FIT_OPTS,
     OUT_FORMAT_OPT,
     {"coord", 0, required_argument, set_string, offsetof(cli_opts, coord), 0},
     VALUE("value", 0, set_value),
@@ -474,6 +481,7 @@ static const cli_optdef cut_opts[] = {
 static const cli_optdef measure_opts[] = {
     COMMON_OPTS,
     CURVE_OPTS,
+    FROM_FIT_OPTS,
     VALUE("from", 0, set_from),
     VALUE("to", 0, set_to),
     {NULL, 0, 0, NULL, 0, 0},
@@ -489,6 +497,7 @@ static const cli_optdef plot_opts[] = {
     {"title", 0, required_argument, set_string, offsetof(cli_opts, title), 0},
     {"xlabel", 0, required_argument, set_string, offsetof(cli_opts, xlabel), 0},
     {"ylabel", 0, required_argument, set_string, offsetof(cli_opts, ylabel), 0},
+    FROM_FIT_OPTS,
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -533,6 +542,8 @@ void cli_opts_init(cli_opts *o, const char *command)
     o->plane[1] = 1;
     o->points = 1000000;
     o->outdir = "l1spline-demo";
+    /* fit reads points, never a saved fit */
+    o->from_fit = strcmp(command, "fit") == 0 ? -1 : 0;
 }
 
 /* ---- parsing ---- */
@@ -673,7 +684,9 @@ static int check(int cmd, cli_opts *o)
                   "--help')");
         return CLI_INPUT;
     }
-    if (o->derivs > 2 * o->order + 1) {
+    /* A saved fit's order may come from its header: checked after reading
+     * it (cmd_sample.c) unless --order fixes it. */
+    if ((o->order_set || o->from_fit < 0) && o->derivs > 2 * o->order + 1) {
         cli_error("--derivs: at most 2K+1 = %d for --order %d, got %d", 2 * o->order + 1, o->order,
                   o->derivs);
         return CLI_INPUT;
