@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /*
- * Fit once, use many times: sample and plot read a saved fit (the output of
+ * Fit once, use many times: sample, plot, export, cut and measure read a saved fit (the output of
  * fit as CSV, .npy or raw) and give, byte for byte, what they give from the
  * points (functional and parametric, open and closed, K = 1..4, d = 1..3,
  * with derivatives, curvature and arc length); a closed fit ends with its
@@ -225,6 +225,49 @@ static void test_plot_bits(void **state)
             tc_free(&got);
             tc_free(&ref);
         }
+}
+
+/* export (JSON and .npy B-splines), cut and measure from a saved fit (CSV
+ * and .npy): the bytes they give from the points. */
+static void test_queries_bits(void **state)
+{
+    (void)state;
+    for (int closed = 0; closed < 2; closed++) {
+        const char *pts = case_points(0, closed, 0, 27, 2);
+        const char *fcsv = tc_path("qfit.csv"), *fnpy = tc_path("qfit.npy");
+        const char *shape[2] = {closed ? "--closed" : NULL, NULL};
+        tc_result r, ref, got;
+        run_with(&r, (const char *const[]){"fit", "--order", "3", "-o", fcsv, pts, NULL}, shape);
+        assert_int_equal(r.status, 0);
+        tc_free(&r);
+        run_with(&r, (const char *const[]){"fit", "--order", "3", "-o", fnpy, pts, NULL}, shape);
+        assert_int_equal(r.status, 0);
+        tc_free(&r);
+        const char *const cmds[4][6] = {
+            {"export", "--export-format", "json", "-o", "-", NULL},
+            {"export", "--export-format", "npy", "-o", "-", NULL},
+            {"cut", "--coord", "y", "--value", "0.25", NULL},
+            {"measure", NULL},
+        };
+        for (int c = 0; c < 4; c++) {
+            const char *base[12];
+            size_t k = 0;
+            for (size_t i = 0; cmds[c][i]; i++)
+                base[k++] = cmds[c][i];
+            if (closed)
+                base[k++] = "--closed";
+            base[k] = NULL;
+            run_with(&ref, base, (const char *const[]){"--order", "3", pts, NULL});
+            assert_true(ref.out_len > 0);
+            run_with(&got, base, (const char *const[]){fcsv, NULL});
+            same_output(&ref, &got, cmds[c][0]);
+            tc_free(&got);
+            run_with(&got, base, (const char *const[]){"--from-fit", "--order", "3", fnpy, NULL});
+            same_output(&ref, &got, cmds[c][0]);
+            tc_free(&got);
+            tc_free(&ref);
+        }
+    }
 }
 
 /* Open fits keep their bytes: one row per point, nothing added, the rows
@@ -561,13 +604,10 @@ static void test_arclength_at(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sample_bits),
-        cmocka_unit_test(test_plot_bits),
-        cmocka_unit_test(test_open_fit_unchanged),
-        cmocka_unit_test(test_recognition),
-        cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_arclength),
-        cmocka_unit_test(test_arclength_at),
+        cmocka_unit_test(test_sample_bits),  cmocka_unit_test(test_plot_bits),
+        cmocka_unit_test(test_queries_bits), cmocka_unit_test(test_open_fit_unchanged),
+        cmocka_unit_test(test_recognition),  cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_arclength),    cmocka_unit_test(test_arclength_at),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }

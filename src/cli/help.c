@@ -133,8 +133,9 @@ void cli_help_sample(void)
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
           /* the saved fit */
-          FROM_FIT_OPTIONS "\n"
-          "Fit options:\n" FIT_OPTIONS "\n"
+          FROM_FIT_OPTIONS "\n",
+          stdout);
+    fputs("Fit options:\n" FIT_OPTIONS "\n"
           "Examples:\n"
           "  l1spline sample --order 2 --count 1000 --by arclength --curvature path.csv\n"
           "  l1spline fit --order 2 -o fit.csv path.csv        (fit once)\n"
