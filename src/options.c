@@ -3,6 +3,7 @@
  * entry (fits, curves, streams) uses. */
 #include "options.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "sized.h"
@@ -34,6 +35,14 @@ l1s_status l1s_options_read(const l1s_options *in, l1s_options *out)
     if (out->engine < L1S_ENGINE_AUTO || out->engine > L1S_ENGINE_PIPELINE || out->threads < 0)
         return L1S_ERR_ARG;
     if (out->param < L1S_PARAM_CHORDAL || out->param > L1S_PARAM_UNIFORM)
+        return L1S_ERR_ARG;
+    /* Pieces: an angle in [0, pi] (pi as a double literal), a gap mode, and
+     * its distance. */
+    if (!(out->corner_angle >= 0 && out->corner_angle <= 3.14159265358979323846))
+        return L1S_ERR_ARG;
+    if (out->gaps < L1S_GAPS_NONE || out->gaps > L1S_GAPS_DISTANCE)
+        return L1S_ERR_ARG;
+    if (out->gaps == L1S_GAPS_DISTANCE && !(out->gap_distance > 0 && isfinite(out->gap_distance)))
         return L1S_ERR_ARG;
     return L1S_OK;
 }

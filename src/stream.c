@@ -16,6 +16,15 @@
  * the bits of l1s_fit_curve on the same points.
  * Hence D^K row i (i >= 2) is final once 2K more points have arrived; rows
  * 0 and 1 are delivered together with row 2.
+ *
+ * Pieces (options->corner_angle, ->gaps): the knots above are those of the
+ * current piece. A NaN row or a distance gap ends the piece (its last rows
+ * computed as at the end of a stream) and the next point starts a new one;
+ * a corner, seen when the point after it arrives, ends the piece at the
+ * corner, which becomes the first knot of the next piece. The tests are
+ * pieces.c's, in the order its walk makes them, so the pieces are those of
+ * l1s_split_pieces; the parameters are the piece's own running sum plus
+ * the offset u0 of l1s_fit_piece.
  */
 #include <math.h>
 #include <stdint.h>
@@ -25,6 +34,7 @@
 #include "fit.h"
 #include "kernel.h"
 #include "options.h"
+#include "pieces.h"
 
 struct l1s_stream {
     size_t d;
@@ -49,6 +59,16 @@ struct l1s_stream {
     int in_callback;
     l1s_status status;
     size_t error_index;
+    /* pieces */
+    int cuts;         /* corners or gaps are on */
+    int nan_gaps;     /* NaN rows are gaps */
+    double gap;       /* distance gaps: > 0, else 0 */
+    double angle;     /* corners: > 0, else 0 */
+    double u0;        /* parameter offset of the current piece */
+    size_t piece;     /* pieces finished so far: the current piece's number */
+    size_t calls;     /* callbacks so far: the next one's index */
+    size_t cur_piece; /* of the point being delivered (SIZE_MAX: no piece) */
+    size_t cur_row;   /* its input row */
 };
 
 static double *ring_row(const l1s_stream *s, int j, size_t i)
@@ -95,6 +115,10 @@ L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d, const l1s_optio
     s->frame = opt.frame;
     s->param = opt.param;
     s->drop_duplicates = opt.drop_duplicates != 0;
+    s->nan_gaps = opt.gaps != L1S_GAPS_NONE;
+    s->gap = opt.gaps == L1S_GAPS_DISTANCE ? opt.gap_distance : 0;
+    s->angle = opt.corner_angle;
+    s->cuts = s->nan_gaps || s->angle > 0;
     s->callback = callback;
     s->user = user;
     s->mask = rows - 1;
@@ -206,11 +230,64 @@ static l1s_status advance(l1s_stream *s, int complete)
             if (!isfinite(s->row[c]))
                 return fail(s, L1S_ERR_NOT_FINITE, s->source[i & s->mask]);
         s->in_callback = 1;
-        int stop = s->callback(s->user, i, s->u[i & s->mask], s->row);
+        s->cur_piece = s->piece;
+        s->cur_row = s->source[i & s->mask];
+        int stop = s->callback(s->user, s->calls++, s->u0 + s->u[i & s->mask], s->row);
         s->in_callback = 0;
         if (stop)
             return fail(s, L1S_ERR_CALLBACK, s->source[i & s->mask]);
     }
+    return L1S_OK;
+}
+
+/* Hands input row `row` to the callback as a row of no piece. */
+static l1s_status skip_row(l1s_stream *s, size_t row)
+{
+    s->in_callback = 1;
+    s->cur_piece = SIZE_MAX;
+    s->cur_row = row;
+    int stop = s->callback(s->user, s->calls++, NAN, NULL);
+    s->in_callback = 0;
+    return stop ? fail(s, L1S_ERR_CALLBACK, row) : L1S_OK;
+}
+
+/* Ends the current piece: its last rows, or its one point as a row of no
+ * piece. The next piece starts empty. */
+static l1s_status end_piece(l1s_stream *s)
+{
+    size_t m = s->done[0];
+    l1s_status st = L1S_OK;
+    if (m >= 2) {
+        st = advance(s, 1);
+        s->piece++;
+    } else if (m == 1) {
+        st = skip_row(s, s->source[0]);
+    }
+    memset(s->done, 0, sizeof s->done);
+    s->delivered = 0;
+    s->u0 = 0;
+    return st;
+}
+
+/* Ends the current piece at its last knot, a corner, which becomes the
+ * first knot of the next piece (u0: the corner's parameter). */
+static l1s_status corner_cut(l1s_stream *s)
+{
+    size_t m = s->done[0], d = s->d;
+    l1s_status st = advance(s, 1);
+    if (st != L1S_OK)
+        return st;
+    s->piece++;
+    double u = s->u0 + s->u[(m - 1) & s->mask];
+    size_t src = s->source[(m - 1) & s->mask];
+    if (((m - 1) & s->mask) != 0)
+        memcpy(ring_row(s, 0, 0), ring_row(s, 0, m - 1), d * sizeof(double));
+    memset(s->done, 0, sizeof s->done);
+    s->done[0] = 1;
+    s->delivered = 0;
+    s->u0 = u;
+    s->u[0] = 0;
+    s->source[0] = src;
     return L1S_OK;
 }
 
@@ -219,8 +296,15 @@ static l1s_status accept(l1s_stream *s, const double *p)
 {
     size_t d = s->d, m = s->done[0], index = s->pushed;
     for (size_t c = 0; c < d; c++)
-        if (!isfinite(p[c]))
+        if (!isfinite(p[c]) && !(s->nan_gaps && isnan(p[c])))
             return fail(s, L1S_ERR_NOT_FINITE, index);
+    l1s_status st;
+    if (s->nan_gaps && l1s_row_has_nan(p, d)) {
+        s->pushed++;
+        if ((st = end_piece(s)) != L1S_OK)
+            return st;
+        return skip_row(s, index);
+    }
     double u = 0;
     if (m > 0) {
         const double *prev = ring_row(s, 0, m - 1);
@@ -229,6 +313,16 @@ static l1s_status accept(l1s_stream *s, const double *p)
                 return fail(s, L1S_ERR_DUPLICATE, index);
             s->pushed++;
             return L1S_OK;
+        }
+        if (s->gap > 0 && l1s_chord(prev, p, d) > s->gap) {
+            if ((st = end_piece(s)) != L1S_OK)
+                return st;
+            return accept(s, p); /* the first knot of the next piece */
+        }
+        if (m >= 2 && l1s_is_corner(ring_row(s, 0, m - 2), prev, p, d, s->angle)) {
+            if ((st = corner_cut(s)) != L1S_OK)
+                return st;
+            return accept(s, p); /* the corner's successor, in the new piece */
         }
         double up = s->u[(m - 1) & s->mask], chord = l1s_param_step(prev, p, d, s->param);
         u = up + chord;
@@ -266,10 +360,10 @@ L1S_API l1s_status l1s_stream_push(l1s_stream *stream, size_t count, const doubl
     if (count > 0 && !points)
         return L1S_ERR_NULL;
     for (size_t k = 0; k < count; k++) {
-        size_t m = stream->done[0];
+        size_t m = stream->done[0], piece = stream->piece;
         if ((st = accept(stream, points + k * stream->d)) != L1S_OK)
             return st;
-        if (stream->done[0] != m && (st = advance(stream, 0)) != L1S_OK)
+        if ((stream->done[0] != m || stream->piece != piece) && (st = advance(stream, 0)) != L1S_OK)
             return st;
     }
     return L1S_OK;
@@ -282,8 +376,27 @@ L1S_API l1s_status l1s_stream_finish(l1s_stream *stream)
     l1s_status st = usable(stream);
     if (st != L1S_OK)
         return st;
+    if (stream->cuts) {
+        stream->finished = 1;
+        if ((st = end_piece(stream)) != L1S_OK)
+            return st;
+        return stream->piece ? L1S_OK : fail(stream, L1S_ERR_TOO_FEW, stream->pushed);
+    }
     if (stream->done[0] < 2)
         return fail(stream, L1S_ERR_TOO_FEW, stream->pushed);
     stream->finished = 1;
     return advance(stream, 1);
+}
+
+L1S_API l1s_status l1s_stream_current(const l1s_stream *stream, size_t *piece, size_t *row)
+{
+    if (!stream)
+        return L1S_ERR_NULL;
+    if (!stream->in_callback)
+        return L1S_ERR_STATE;
+    if (piece)
+        *piece = stream->cur_piece;
+    if (row)
+        *row = stream->cur_row;
+    return L1S_OK;
 }

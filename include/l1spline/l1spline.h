@@ -139,7 +139,27 @@ typedef struct l1s_options {
     int pin;             /* pipeline: pin workers to distinct cores */
     l1s_param param;     /* parametric, u = NULL: the parameter step
                             (default L1S_PARAM_CHORDAL) */
+    /* Pieces (l1s_split_pieces, l1s_fit_piece, streams; the whole-input fits
+     * l1s_fit_* and l1s_curve_fit* ignore these three fields): */
+    double corner_angle; /* radians in [0, pi]: a point whose turning angle
+                            exceeds it is a corner; 0 = no corners
+                            (default). Parametric data only */
+    int gaps;            /* l1s_gaps: where the input is cut (default
+                            L1S_GAPS_NONE) */
+    double gap_distance; /* L1S_GAPS_DISTANCE: cut where consecutive points
+                            are further apart than this (> 0, finite) */
 } l1s_options;
+
+/* Dropouts: how l1s_split_pieces cuts the input (options->gaps). A row holding a
+ * NaN is a gap row under both cutting modes: it belongs to no piece. */
+typedef enum l1s_gaps {
+    L1S_GAPS_NONE = 0,    /* no gaps: a NaN is L1S_ERR_NOT_FINITE */
+    L1S_GAPS_NAN = 1,     /* cut at rows holding a NaN */
+    L1S_GAPS_DISTANCE = 2 /* NaN rows, and between consecutive points
+                             further apart than options->gap_distance
+                             (curves: the Euclidean distance; functional
+                             data: the step of x) */
+} l1s_gaps;
 
 /* Fills *options with the defaults documented above. NULL-safe. */
 L1S_API void l1s_options_init(l1s_options *options);
@@ -202,6 +222,85 @@ L1S_API l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const
  * caller can pair the fit's output rows with its input rows. */
 L1S_API l1s_status l1s_kept_rows(size_t n, size_t d, const double *points,
                                  const l1s_options *options, size_t *kept, size_t *count);
+
+/* ---------------------------------------------------------------------- */
+/* Pieces: sharp corners and dropouts                                      */
+
+/*
+ * The input cut into pieces that are fitted on their own (README, "After
+ * the fit"). Two kinds of cut:
+ *  - Corners (options->corner_angle > 0, curves only). The turning angle at
+ *    point i is the angle in [0, pi] between P_i - P_{i-1} and P_{i+1} - P_i,
+ *    computed as 2 atan2(|a - b|, |a + b|) of the two unit vectors. Repeated
+ *    points: a repeat is never a corner, and the angle at the first row of a
+ *    run of repeats takes P_{i+1} as the next row different from P_i. A point
+ *    is a corner when both neighbours exist in its piece (not the first or
+ *    last row of an open input, no gap next to it) and its angle exceeds
+ *    corner_angle. A corner row ends one piece and starts the next: the two
+ *    pieces share it (G0 there, C^K inside each piece).
+ *  - Gaps (options->gaps): a NaN row belongs to no piece; with
+ *    L1S_GAPS_DISTANCE consecutive rows further apart than gap_distance
+ *    are cut apart too. Infinities stay L1S_ERR_NOT_FINITE.
+ * A piece with fewer than 2 distinct points is skipped: its rows belong to
+ * no piece and are counted in *skipped (without drop_duplicates a repeated
+ * point is still L1S_ERR_DUPLICATE, as in a fit). Closed curves: the rows
+ * wrap (the closing repeat, a last row equal to the first, is not a row of
+ * its own); without any cut the whole input is one closed piece, with one
+ * it becomes open pieces from cut to cut, and the piece through the seam
+ * lists rows first .. N-1, 0, 1, ... (N: rows without the closing repeat).
+ * Functional data: gaps only (a NaN in x or in y; x steps longer than
+ * gap_distance); corners are L1S_ERR_ARG, and so are cuts of closed data.
+ */
+typedef struct l1s_piece {
+    size_t first; /* input row of the piece's first point */
+    size_t count; /* its rows (>= 2): first, first + 1, ..., modulo N for a
+                     piece of a closed curve through the seam */
+    int closed;   /* 1: the whole closed input, uncut (count = n) */
+    int corner;   /* 1: the piece starts at a corner it shares with the
+                     piece before it (closed input: the last piece for the
+                     first) */
+} l1s_piece;
+
+/*
+ * Cuts points (n x d; functional data: x and y, n x m, through
+ * l1s_split_pieces_functional) into pieces by options->corner_angle and ->gaps.
+ * *count receives the number of pieces, written to pieces when they fit
+ * (*count <= capacity; pieces may be NULL with capacity 0, so a first call
+ * sizes the array; at most n pieces). The pieces come in input
+ * order (closed: by first row, the piece through the seam last). *skipped
+ * (may be NULL) receives the number of rows in no piece, NaN rows included.
+ * Without cutting options the whole input is one piece. Errors:
+ * L1S_ERR_NULL, _DIM, _ORDER, _ARG (options; corners of functional data;
+ * cuts of closed functional data), _NOT_FINITE (an infinity, or a NaN
+ * without gaps: report->index its row), _DUPLICATE, _NOT_INCREASING
+ * (functional: x not increasing across rows of one piece), _TOO_FEW (no
+ * piece of 2 distinct points). report may be NULL.
+ */
+L1S_API l1s_status l1s_split_pieces(size_t n, size_t d, const double *points,
+                                    const l1s_options *options, size_t capacity, l1s_piece *pieces,
+                                    size_t *count, size_t *skipped, l1s_report *report);
+L1S_API l1s_status l1s_split_pieces_functional(size_t n, size_t m, const double *x, const double *y,
+                                               const l1s_options *options, size_t capacity,
+                                               l1s_piece *pieces, size_t *count, size_t *skipped,
+                                               l1s_report *report);
+
+/*
+ * Fits one piece of points (n x d, as l1s_split_pieces cut them with the same
+ * options): its rows gathered in order and fitted by l1s_fit_curve with the
+ * parameters of options->param, so D^1..D^K are bit-identical to fitting the
+ * piece's rows as an array of their own (with any engine and thread count).
+ * Parameters: u_out[k] = u0 + v_k, v the piece's own (v_0 = 0). Pass u0 = 0
+ * for the first piece and a piece after a gap, and the previous piece's last
+ * u_out for a piece that starts at a corner (piece->corner), so the whole is
+ * one parametrised G0 curve (the stream does exactly this). u_out (may be
+ * NULL) and deriv (K blocks of rows x d) hold report->points rows
+ * (piece->count minus dropped duplicates); report->index of an error is an
+ * input row. Errors: those of l1s_fit_curve, and L1S_ERR_ARG (a piece
+ * outside the input, or u0 not finite).
+ */
+L1S_API l1s_status l1s_fit_piece(size_t n, size_t d, const double *points, const l1s_piece *piece,
+                                 double u0, const l1s_options *options, double *u_out,
+                                 double *deriv, l1s_report *report);
 
 /* ---------------------------------------------------------------------- */
 /* Other derivative methods over the same front end                        */
@@ -458,17 +557,26 @@ L1S_API l1s_status l1s_curve_bspline(const l1s_curve *curve, double *knots, size
 /* ---------------------------------------------------------------------- */
 /* Streams                                                                 */
 
-/* Receives one finished point: its index (0-based, in order), parameter u
- * and derivs = D^0..D^K ((K+1) x d, valid only during the call). Return 0 to
- * go on, non-zero to stop the stream with L1S_ERR_CALLBACK. Called from the
- * thread that pushes or finishes, never concurrently; it must not call the
- * stream's functions. */
+/* Receives one finished point: its index (0-based, in order: the number of
+ * earlier calls), parameter u and derivs = D^0..D^K ((K+1) x d, valid only
+ * during the call). Return 0 to go on, non-zero to stop the stream with
+ * L1S_ERR_CALLBACK. Called from the thread that pushes or finishes, never
+ * concurrently; it must not call the stream's functions but
+ * l1s_stream_current. With pieces (options->corner_angle or ->gaps), a
+ * corner is delivered twice (last point of one piece, first of the next)
+ * and a row in no piece (a NaN row, the point of a piece of one distinct
+ * point) is delivered in its place in input order with derivs = NULL and
+ * u = NaN, so every input row but a dropped duplicate is seen. */
 typedef int (*l1s_point_fn)(void *user, size_t index, double u, const double *derivs);
 
 typedef struct l1s_stream l1s_stream;
 
 /* Creates a stream of open parametric points in R^d (chordal parameters,
- * options->closed must be 0; order, frame and drop_duplicates apply). A
+ * options->closed must be 0; order, frame, drop_duplicates, corner_angle
+ * and gaps apply: the stream cuts the pieces of l1s_split_pieces as the
+ * points arrive and delivers the bits of l1s_fit_piece on each, its u0 as
+ * documented there; a piece ends, and its last points arrive, when the
+ * gap after it or the point after its corner is pushed). A
  * point from index 2 on is final once 2K further points have arrived
  * (points 0 and 1 come from the first window, with point 2); memory is
  * O(K^2 d) whatever the length of the stream. The stream runs on the pushing
@@ -486,8 +594,15 @@ L1S_API l1s_status l1s_stream_create(l1s_stream **out, size_t d, const l1s_optio
  * call returns the same status. */
 L1S_API l1s_status l1s_stream_push(l1s_stream *stream, size_t count, const double *points);
 
-/* Ends the input and delivers the remaining points. */
+/* Ends the input and delivers the remaining points. With pieces, fails
+ * with L1S_ERR_TOO_FEW when no piece had 2 distinct points. */
 L1S_API l1s_status l1s_stream_finish(l1s_stream *stream);
+
+/* From inside the callback: the piece of the point being delivered
+ * (0-based, in order; SIZE_MAX for a row in no piece) and its input row
+ * (0-based over the whole stream). Either pointer may be NULL. Errors:
+ * L1S_ERR_NULL, L1S_ERR_STATE (not inside the callback). */
+L1S_API l1s_status l1s_stream_current(const l1s_stream *stream, size_t *piece, size_t *row);
 
 /* Index of the offending point after a failure (0-based, counted over the
  * whole stream), else the number of points pushed. */
