@@ -9,6 +9,7 @@
  * and the stream runs on the reading thread); --stream / --no-stream decide
  * explicitly. Both paths word a failure at a point with fitmsg.c.
  */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,6 +23,7 @@
 #include "help.h"
 #include "opts.h"
 #include "out.h"
+#include "pieces.h"
 #include "progress.h"
 #include "writer.h"
 
@@ -144,12 +146,65 @@ static int batch_write(batch *b, cli_format ofmt, cli_out *out, cli_progress *pr
     return rc;
 }
 
+/* ---- pieces (--corners, --gaps): the table of src/cli/pieces.h ---- */
+
+typedef struct piece_rows {
+    const cli_pieces *p;
+    const cli_data *dt;
+} piece_rows;
+
+static void piece_row(const void *ctx, size_t r, double *vals)
+{
+    const piece_rows *f = ctx;
+    cli_pieces_table_row(f->p, f->dt, r, vals);
+}
+
+static int fit_pieces(const cli_opts *o, cli_data *dt, cli_format ofmt, cli_out *out,
+                      cli_progress *prog)
+{
+    cli_pieces p;
+    int rc = cli_fit_pieces(o, dt, &p, prog);
+    size_t nnames = 0;
+    char **names = NULL;
+    if (rc == CLI_OK) {
+        names = cli_output_names(dt, o->order, 0, &nnames);
+        if (names)
+            names = cli_pieces_names(names, &nnames);
+        if (!names) {
+            cli_error("out of memory");
+            rc = CLI_INTERNAL;
+        }
+    }
+    if (rc == CLI_OK) {
+        char what[600];
+        snprintf(what, sizeof what, "writing %s", shown(o->output));
+        cli_progress_begin(prog, what, (double)p.nrows, CLI_UNIT_ROWS);
+        cli_writer w;
+        piece_rows ctx = {&p, dt};
+        rc = cli_writer_begin(&w, out, ofmt, nnames, (const char *const *)names, p.nrows,
+                              cli_threads(o), prog);
+        if (rc == CLI_OK)
+            rc = cli_writer_rows(&w, p.nrows, piece_row, &ctx);
+        if (rc == CLI_OK)
+            rc = cli_writer_end(&w);
+        cli_progress_end(prog);
+    }
+    cli_names_free(names, nnames);
+    cli_pieces_free(&p);
+    return rc;
+}
+
 static int fit_batch(const cli_opts *o, cli_format ofmt, cli_out *out, cli_progress *prog)
 {
     batch b = {.o = o};
     int rc = cli_data_load(o, &b.dt, prog);
     if (rc != CLI_OK)
         return rc;
+    if (cli_cuts(o)) {
+        rc = fit_pieces(o, &b.dt, ofmt, out, prog);
+        cli_data_free(&b.dt);
+        return rc;
+    }
     if ((rc = batch_fit(&b, prog)) == CLI_OK)
         rc = batch_write(&b, ofmt, out, prog);
     free(b.deriv);
@@ -179,6 +234,9 @@ typedef struct streamer {
     size_t distinct; /* distinct points so far, counted up to 2 (--drop-duplicates) */
     double *last;    /* the last point pushed */
     size_t ring[LINE_RING];
+    /* pieces: the last row delivered, corners (rows delivered twice) */
+    size_t last_row, corners;
+    size_t pieces, loose; /* pieces seen, rows in no piece */
 } streamer;
 
 static size_t ring_line(const void *ctx, size_t point)
@@ -197,9 +255,25 @@ static cli_where stream_where(const streamer *s)
 static int deliver(void *user, size_t index, double u, const double *derivs)
 {
     streamer *s = user;
-    (void)index;
+    size_t w = ((size_t)s->o->order + 1) * s->d;
     s->row[0] = u;
-    memcpy(s->row + 1, derivs, ((size_t)s->o->order + 1) * s->d * sizeof(double));
+    if (cli_cuts(s->o)) {
+        /* The piece column; a row in no piece is NaN but its piece, -1. */
+        size_t piece = SIZE_MAX, row = 0;
+        (void)l1s_stream_current(s->st, &piece, &row);
+        s->row[1 + w] = piece == SIZE_MAX ? -1.0 : (double)piece;
+        if (index > 0 && row == s->last_row)
+            s->corners++;
+        if (piece != SIZE_MAX && piece + 1 > s->pieces)
+            s->pieces = piece + 1;
+        s->loose += piece == SIZE_MAX;
+        s->last_row = row;
+        if (!derivs)
+            for (size_t c = 0; c < w; c++)
+                s->row[1 + c] = NAN;
+    }
+    if (derivs)
+        memcpy(s->row + 1, derivs, w * sizeof(double));
     cli_writer_row(&s->w, s->row);
     s->delivered++;
     return cli_out_failed(s->w.out) ? 1 : 0;
@@ -235,6 +309,8 @@ static int stream_open(streamer *s, cli_format ofmt, cli_out *out, cli_progress 
     cli_data dt = {.dim = s->d, .names = cols};
     if (cols)
         names = cli_output_names(&dt, o->order, 0, &nnames);
+    if (names && cli_cuts(o))
+        names = cli_pieces_names(names, &nnames);
     if (names)
         s->row = malloc(nnames * sizeof(double));
     s->last = malloc(s->d * sizeof(double));
@@ -310,6 +386,12 @@ static int stream_failed(streamer *s, l1s_status ls)
     cli_where w = stream_where(s);
     if (ls == L1S_ERR_TOO_FEW) {
         size_t at = s->pushed ? s->pushed - 1 : 0;
+        if (cli_cuts(s->o)) {
+            cli_where_error(&w, at, CLI_NO_COL,
+                            "no piece of 2 distinct points: every piece between the gaps has "
+                            "one point or none");
+            return CLI_INPUT;
+        }
         if (s->o->drop_duplicates && s->pushed >= 2)
             cli_where_error(&w, at, CLI_NO_COL,
                             "too few distinct points: %zu (a curve needs at least 2 after "
@@ -354,8 +436,12 @@ static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_prog
         rc = stream_failed(s, ls);
     if (rc == CLI_OK && !cli_out_failed(out))
         rc = cli_writer_end(&s->w);
+    if (rc == CLI_OK && cli_cuts(o) && !o->quiet)
+        cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece (written with piece -1)",
+                  s->pieces, s->pieces == 1 ? "" : "s", s->corners, s->corners == 1 ? "" : "s",
+                  s->loose, s->loose == 1 ? "" : "s");
     if (rc == CLI_OK)
-        dropped_note(o, s->pushed - s->delivered);
+        dropped_note(o, s->pushed + s->corners - s->delivered);
     free(s->last);
     l1s_stream_free(s->st);
     free(s->row);

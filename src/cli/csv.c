@@ -140,7 +140,7 @@ int cli_csv_row(const cli_csv_ctx *c, size_t lineno, const char *ls, const char 
         const char *q = cli_parse_double(fs, fe, &v);
         if (q != fe)
             return bad_field(c, lineno, k + 1, fs, fe);
-        if (!isfinite(v))
+        if (!isfinite(v) && !(c->allow_nan && isnan(v)))
             return not_finite(c, lineno, k + 1, fs, fe);
         out[k++] = v;
         p = skip_blanks(fe, le, sep);

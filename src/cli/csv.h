@@ -25,6 +25,7 @@ typedef struct cli_csv_ctx {
     size_t expect;      /* fields per row */
     size_t expect_line; /* the line that set it */
     int expect_header;  /* ... and whether that line is the header */
+    int allow_nan;      /* --gaps: a NaN field is a value (a gap row) */
 } cli_csv_ctx;
 
 /* 1 for a line with content (not blank, not a # comment). */

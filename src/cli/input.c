@@ -390,11 +390,12 @@ static double load(const unsigned char *b, size_t itemsize, int swap)
     return (double)f;
 }
 
-/* Index of the first value that is not finite, or n. */
-static size_t first_not_finite(const double *v, size_t n)
+/* Index of the first value that is not finite (a NaN is, unless allowed:
+ * --gaps), or n. */
+static size_t first_not_finite(const double *v, size_t n, int allow_nan)
 {
     for (size_t i = 0; i < n; i++)
-        if (!isfinite(v[i]))
+        if (!isfinite(v[i]) && !(allow_nan && isnan(v[i])))
             return i;
     return n;
 }
@@ -462,7 +463,7 @@ static int binary_next(cli_reader *r, size_t *rows)
     else
         for (size_t i = 0; i < avail * r->cols; i++)
             r->vals[i] = load(b + i * r->itemsize, r->itemsize, r->swap);
-    size_t bad = first_not_finite(r->vals, avail * r->cols);
+    size_t bad = first_not_finite(r->vals, avail * r->cols, r->pc.allow_nan);
     if (bad < r->cols) {
         /* The first record has a bad value. A file's size was checked when
          * it was opened; a pipe's is known only at its end, and a wrong
@@ -503,6 +504,7 @@ int cli_reader_open(cli_reader **out, const cli_opts *o, const char *path, cli_p
     r->prog = prog;
     r->name = cli_is_stdio(path) ? "<stdin>" : path;
     r->pc.name = r->name;
+    r->pc.allow_nan = o->gaps != L1S_GAPS_NONE;
     if (cli_is_stdio(path)) {
         r->fd = STDIN_FILENO;
     } else if ((r->fd = open(path, O_RDONLY)) < 0) {
@@ -677,7 +679,7 @@ static int map_binary_file(cli_reader *r, cli_table *t, size_t rows)
 /* The first value of t that is not finite, reported. */
 static int check_finite(const cli_reader *r, const cli_table *t)
 {
-    size_t bad = first_not_finite(t->v, t->rows * t->cols);
+    size_t bad = first_not_finite(t->v, t->rows * t->cols, r->pc.allow_nan);
     if (bad == t->rows * t->cols)
         return CLI_OK;
     return not_finite(r, bad / t->cols, bad % t->cols, t->v[bad]);

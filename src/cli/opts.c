@@ -317,6 +317,38 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
     return CLI_OK;
 }
 
+/* --corners ANGLE: degrees in [0, 180]. */
+static int set_corners(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    char *end;
+    double a = strtod(val, &end);
+    if (!*val || *end || !(a >= 0 && a <= 180))
+        return bad_value(d, "an angle in degrees from 0 (no corners) to 180", val);
+    o->corners = a;
+    return CLI_OK;
+}
+
+/* --gaps nan|DISTANCE */
+static int set_gaps(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (strcmp(val, "nan") == 0) {
+        o->gaps = L1S_GAPS_NAN;
+        return CLI_OK;
+    }
+    char *end;
+    double g = strtod(val, &end);
+    if (!*val || *end || !isfinite(g) || !(g > 0))
+        return bad_value(d, "'nan' or a positive finite distance", val);
+    o->gaps = L1S_GAPS_DISTANCE;
+    o->gap_distance = g;
+    return CLI_OK;
+}
+
+int cli_cuts(const cli_opts *o)
+{
+    return o->corners > 0 || o->gaps != L1S_GAPS_NONE;
+}
+
 /* ---- the tables ---- */
 
 #define FLAG(name, member, value)                                                                  \
@@ -341,7 +373,7 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
         FLAG("drop-duplicates", drop_duplicates, 1), VALUE("method", 0, set_method),               \
         VALUE("output", 'o', set_output),                                                          \
         {"input-format", 0, required_argument, set_format, offsetof(cli_opts, in_fmt), 0},         \
-        VALUE("dim", 0, set_dim)
+        VALUE("dim", 0, set_dim), VALUE("corners", 0, set_corners), VALUE("gaps", 0, set_gaps)
 
 #define OUT_FORMAT_OPT                                                                             \
     {                                                                                              \
@@ -507,6 +539,14 @@ static int check(int cmd, cli_opts *o)
                   o->command);
         return CLI_INPUT;
     }
+    if (o->functional && o->corners > 0) {
+        cli_error("%s: --corners applies to parametric curves, not with --functional", o->command);
+        return CLI_INPUT;
+    }
+    if (cli_cuts(o) && o->method != CLI_METHOD_LOCAL) {
+        cli_error("%s: --corners and --gaps work with --method local only", o->command);
+        return CLI_INPUT;
+    }
     if (o->method != CLI_METHOD_LOCAL) {
         int need = o->method == CLI_METHOD_GLOBAL_C1 ? 1 : 2;
         if (o->order_set && o->order != need) {
@@ -607,6 +647,10 @@ void cli_lib_options(const cli_opts *o, l1s_options *lib)
     lib->engine = o->engine;
     lib->threads = o->threads;
     lib->pin = o->pin;
+    /* (deg / 180) pi: 180 degrees is pi exactly, never above it. */
+    lib->corner_angle = o->corners / 180.0 * 3.14159265358979323846;
+    lib->gaps = o->gaps;
+    lib->gap_distance = o->gap_distance;
 }
 
 int cli_threads(const cli_opts *o)

@@ -58,7 +58,15 @@ typedef struct cli_opts {
     /* demo */
     size_t points;
     const char *outdir;
+    /* pieces (fit, sample, plot): --corners ANGLE (degrees, 0 = off) and
+     * --gaps nan|DISTANCE (l1s_gaps) */
+    double corners;
+    int gaps;
+    double gap_distance;
 } cli_opts;
+
+/* 1 if --corners or --gaps cut the input into pieces (src/cli/pieces.h). */
+int cli_cuts(const cli_opts *o);
 
 /* Option sets accepted by each command. */
 enum { CLI_CMD_FIT = 1, CLI_CMD_SAMPLE = 2, CLI_CMD_DEMO = 4, CLI_CMD_PLOT = 8 };
