@@ -11,6 +11,9 @@
  * straight runs only the two segments touching it bend (the tie-break of
  * the paper's Lemma 2 d: the derivative there is the mean of the two
  * slopes), where the cubic spline overshoots and rings for many segments.
+ * Cut at its corners (the library's pieces, as `fit --corners 30` does),
+ * the spline keeps every corner sharp: the summary measures the bend with
+ * and without the cut, and corners.svg draws both.
  */
 #include <errno.h>
 #include <math.h>
@@ -28,6 +31,7 @@
 #define CORNER_SEGS 8 /* segments either side of a corner in its check */
 #define CORNER_PER 32 /* samples per segment there */
 #define MIN_POINTS 5000
+#define CORNER_DEG 30 /* the cut of the pieces' fit: --corners 30 */
 
 enum { LINE, ARC };
 
@@ -157,11 +161,51 @@ static int generate(part *pt, size_t n)
 
 /* ---- measurements ---- */
 
-/* A curve to measure: the L1 spline or the cubic. */
+/* The spline cut at its corners: one curve per piece, on the pieces'
+ * parameters (continued across the corners). */
+typedef struct cut {
+    size_t count;
+    l1s_piece *pc;
+    l1s_curve **curve;
+} cut;
+
+/* A curve to measure: the L1 spline, the cubic, or the pieces. */
 typedef struct meas {
     const l1s_curve *curve;
     const cli_cubic *cubic;
+    const cut *pieces;
 } meas;
+
+/* The piece that holds segment seg (from point seg to seg + 1). */
+static size_t piece_of(const cut *c, size_t seg)
+{
+    size_t lo = 0, hi = c->count;
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (c->pc[mid].first <= seg)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* The position at fraction f of segment seg (u: the knots' parameters). */
+static void eval_seg(const meas *m, const double *u, size_t seg, double f, double *out)
+{
+    if (!m->pieces) {
+        double t = u[seg] + (u[seg + 1] - u[seg]) * f;
+        if (m->curve)
+            l1s_curve_eval(m->curve, 1, &t, 0, out, NULL);
+        else
+            cli_cubic_eval(m->cubic, t, 0, out);
+        return;
+    }
+    size_t k = piece_of(m->pieces, seg), i = seg - m->pieces->pc[k].first;
+    const double *up = l1s_curve_params(m->pieces->curve[k]);
+    double t = up[i] + (up[i + 1] - up[i]) * f;
+    l1s_curve_eval(m->pieces->curve[k], 1, &t, 0, out, NULL);
+}
 
 static void eval_pos(const meas *m, size_t count, const double *t, double *out)
 {
@@ -254,7 +298,7 @@ static void check_corners(const part *pt, const double *u, const meas *m, corner
                           size_t *ncorner)
 {
     memset(cs, 0, sizeof *cs);
-    double t[2 * CORNER_SEGS * CORNER_PER], v[2 * CORNER_SEGS * CORNER_PER * 3];
+    double v[2 * CORNER_SEGS * CORNER_PER * 3];
     size_t nc = 0;
     for (size_t r = 0; r + 1 < pt->nruns; r++) {
         const run *qa = &pt->runs[r], *qb = &pt->runs[r + 1];
@@ -267,9 +311,8 @@ static void check_corners(const part *pt, const double *u, const meas *m, corner
             hi = qb->i1;
         size_t k = 0;
         for (size_t i = lo; i < hi; i++)
-            for (int j = 0; j < CORNER_PER; j++)
-                t[k++] = u[i] + (u[i + 1] - u[i]) * ((double)j / CORNER_PER);
-        eval_pos(m, k, t, v);
+            for (int j = 0; j < CORNER_PER; j++, k++)
+                eval_seg(m, u, i, (double)j / CORNER_PER, v + 3 * k);
         const double *pa = pt->p + qa->i0 * 3, *pc = pt->p + c * 3, *pb = pt->p + qb->i1 * 3;
         for (size_t e = 0; e < k; e++) {
             size_t seg = lo + e / CORNER_PER;
@@ -384,17 +427,18 @@ static void stage(const char *what, double secs, double amount, const char *unit
 typedef struct demo {
     cli_opts o;
     cli_progress *prog;
-    char *f_fit, *f_samples, *f_over, *f_corner;
+    char *f_fit, *f_samples, *f_over, *f_corner, *f_corners;
     size_t n, nsamples;
     part pt;
     l1s_curve *curve;
     cli_cubic cubic;
     int nblocks; /* D^0..D^(nblocks-1) in fit.npy */
     straight sl, scub;
-    corners cl, ccub;
+    corners cl, ccub, ccut;
     size_t ncorner;
+    cut pieces; /* the fit cut at corners of more than CORNER_DEG degrees */
     double t_gen, t_fit, t_build, t_wfit, b_wfit, t_sample, t_wsamp, b_wsamp, t_cubic, t_meas;
-    double t_over, b_over, t_corner, b_corner;
+    double t_over, b_over, t_corner, b_corner, t_cut, t_corners, b_corners;
 } demo;
 
 static void demo_free(demo *dm)
@@ -408,6 +452,11 @@ static void demo_free(demo *dm)
     free(dm->f_samples);
     free(dm->f_over);
     free(dm->f_corner);
+    free(dm->f_corners);
+    for (size_t k = 0; dm->pieces.curve && k < dm->pieces.count; k++)
+        l1s_curve_free(dm->pieces.curve[k]);
+    free(dm->pieces.curve);
+    free(dm->pieces.pc);
 }
 
 /* Options, the output directory and the files' names. */
@@ -437,7 +486,8 @@ static int demo_prepare(demo *dm, int argc, char **argv)
     dm->f_samples = join(o->outdir, "samples.npy");
     dm->f_over = join(o->outdir, "overview.svg");
     dm->f_corner = join(o->outdir, "corner.svg");
-    if (!dm->f_fit || !dm->f_samples || !dm->f_over || !dm->f_corner) {
+    dm->f_corners = join(o->outdir, "corners.svg");
+    if (!dm->f_fit || !dm->f_samples || !dm->f_over || !dm->f_corner || !dm->f_corners) {
         cli_error("out of memory");
         return CLI_INTERNAL;
     }
@@ -536,6 +586,48 @@ static int demo_files(demo *dm)
     return rc;
 }
 
+/* 5b. The fit cut at the corners (l1s_split_pieces, l1s_fit_piece): one
+ * curve per piece, each piece's u0 the corner's parameter. */
+static int demo_cut(demo *dm)
+{
+    size_t n = dm->n, K = (size_t)dm->o.order;
+    cli_opts co = dm->o;
+    co.corners = CORNER_DEG;
+    l1s_options lib;
+    cli_lib_options(&co, &lib);
+    cut *c = &dm->pieces;
+    cli_progress_begin(dm->prog, "fitting the pieces", 0, CLI_UNIT_POINTS);
+    double t0 = cli_now();
+    l1s_status st = l1s_split_pieces(n, 3, dm->pt.p, &lib, 0, NULL, &c->count, NULL, NULL);
+    double *u = malloc(n * sizeof(double)), *D = malloc((K + 1) * n * 3 * sizeof(double));
+    if (st == L1S_OK && (!(c->pc = malloc(c->count * sizeof *c->pc)) ||
+                         !(c->curve = calloc(c->count, sizeof *c->curve)) || !u || !D))
+        st = L1S_ERR_NOMEM;
+    if (st == L1S_OK)
+        st = l1s_split_pieces(n, 3, dm->pt.p, &lib, c->count, c->pc, &c->count, NULL, NULL);
+    double u0 = 0;
+    for (size_t k = 0; st == L1S_OK && k < c->count; k++) {
+        size_t m = c->pc[k].count;
+        st = l1s_fit_piece(n, 3, dm->pt.p, &c->pc[k], c->pc[k].corner ? u0 : 0, &lib, u, D + m * 3,
+                           NULL);
+        if (st != L1S_OK)
+            break;
+        memcpy(D, dm->pt.p + c->pc[k].first * 3, m * 3 * sizeof(double));
+        st = l1s_curve_from_derivs(&c->curve[k], m, 3, dm->o.order, 0, u, 0, D);
+        u0 = u[m - 1];
+    }
+    dm->t_cut = cli_now() - t0;
+    cli_progress_add(dm->prog, (double)n);
+    cli_progress_end(dm->prog);
+    free(u);
+    free(D);
+    if (st != L1S_OK) {
+        cli_error("demo: the fit of the pieces failed: %s", l1s_status_message(st));
+        return st == L1S_ERR_NOMEM ? CLI_INTERNAL : CLI_INPUT;
+    }
+    return CLI_OK;
+}
+
 /* 5-6. The cubic spline through the same points, and both measured. */
 static int demo_measure(demo *dm)
 {
@@ -550,7 +642,8 @@ static int demo_measure(demo *dm)
     cli_progress_end(dm->prog);
     cli_progress_begin(dm->prog, "measuring", 0, CLI_UNIT_NONE);
     t0 = cli_now();
-    meas ml = {dm->curve, NULL}, mc = {NULL, &dm->cubic};
+    meas ml = {dm->curve, NULL, NULL}, mc = {NULL, &dm->cubic, NULL},
+         mp = {NULL, NULL, &dm->pieces};
     if (check_straight(&dm->pt, uk, &ml, &dm->sl) < 0 ||
         check_straight(&dm->pt, uk, &mc, &dm->scub) < 0) {
         cli_error("out of memory");
@@ -558,6 +651,7 @@ static int demo_measure(demo *dm)
     }
     check_corners(&dm->pt, uk, &ml, &dm->cl, &dm->ncorner);
     check_corners(&dm->pt, uk, &mc, &dm->ccub, NULL);
+    check_corners(&dm->pt, uk, &mp, &dm->ccut, NULL);
     dm->t_meas = cli_now() - t0;
     cli_progress_end(dm->prog);
     return CLI_OK;
@@ -606,6 +700,24 @@ static int demo_pictures(demo *dm)
     pl.ncurves = 2;
     pl.max_teeth = 160;
     rc = write_svg(dm->f_corner, &pl, &dm->t_corner, &dm->b_corner);
+    if (rc != CLI_OK)
+        return rc;
+    /* The same corner without and with the cut: the two pieces that meet
+     * there, sharp, over the uncut spline's bend. */
+    size_t c = dm->pt.runs[3].i0, k = piece_of(&dm->pieces, c);
+    char title3[256], lcut[128], lnext[64];
+    snprintf(title3, sizeof title3, "corner zoom: %s, uncut and cut at corners (%zu points)", l1,
+             dm->n);
+    snprintf(lcut, sizeof lcut, "--corners %d: the pieces, G0 at the corner", CORNER_DEG);
+    snprintf(lnext, sizeof lnext, "--corners %d: the next piece", CORNER_DEG);
+    pl.title = title3;
+    pl.curves[0] = (cli_curve_view){
+        "uncut (one piece): the tie-break's bend", "#7f7f7f", 1, dm->curve, NULL, 0};
+    pl.curves[1] =
+        (cli_curve_view){lcut, "#1f5fbf", 0, k > 0 ? dm->pieces.curve[k - 1] : NULL, NULL, 0};
+    pl.curves[2] = (cli_curve_view){lnext, "#1f5fbf", 0, dm->pieces.curve[k], NULL, 0};
+    pl.ncurves = k > 0 ? 3 : 1;
+    rc = write_svg(dm->f_corners, &pl, &dm->t_corners, &dm->b_corners);
     if (rc == CLI_OK)
         cli_progress_end(dm->prog);
     return rc;
@@ -651,6 +763,10 @@ static int demo_summary(const demo *dm)
     stage(what, dm->t_over, 0, "");
     snprintf(what, sizeof what, "corner.svg (%.0f kB)", dm->b_corner * 1e-3);
     stage(what, dm->t_corner, 0, "");
+    snprintf(what, sizeof what, "fit cut at corners (%zu pieces)", dm->pieces.count);
+    stage(what, dm->t_cut, (double)n, "points");
+    snprintf(what, sizeof what, "corners.svg (%.0f kB)", dm->b_corners * 1e-3);
+    stage(what, dm->t_corners, 0, "");
     printf("\nstraight runs: the spline sampled at %d points per segment on every interior "
            "segment of a\nrun (all but the first and the last), its largest distance from the "
            "straight segment\nbetween the run's end points; \"straight\" when below 1e-9 x the "
@@ -675,10 +791,13 @@ static int demo_summary(const demo *dm)
            "  bulge outwards by up to %.0f %% of a segment; the runs beyond stay straight.\n"
            "  The cubic spline's deviation is %.2g times as large and rings along both runs.\n",
            dm->cl.worst * 100, dm->cl.worst > 0 ? dm->ccub.worst / dm->cl.worst : 0.0);
+    printf("  Cut at corners (fit --corners %d: %zu pieces, each fitted on its own, sharing\n"
+           "  its corner points): %.2g h, the corners kept sharp (G0 there, C^%d elsewhere).\n",
+           CORNER_DEG, dm->pieces.count, dm->ccut.worst, o->order);
     printf("\nfiles in %s/: fit.npy (u, x, y, z, D^1%s per point), samples.npy (u, x, y, z),\n"
            "  overview.svg (from above), corner.svg (a corner, with the cubic spline and both "
-           "curvature combs)\n",
-           o->outdir, dm->nblocks > 2 ? ", D^2" : "");
+           "curvature combs),\n  corners.svg (the same corner without and with --corners %d)\n",
+           o->outdir, dm->nblocks > 2 ? ", D^2" : "", CORNER_DEG);
     fflush(stdout);
     return ferror(stdout) ? CLI_INTERNAL : CLI_OK;
 }
@@ -691,7 +810,8 @@ int cli_cmd_demo(int argc, char **argv)
     if (rc < 0)
         rc = CLI_OK; /* --help */
     else if (rc == CLI_OK && (rc = demo_fit(&dm)) == CLI_OK && (rc = demo_files(&dm)) == CLI_OK &&
-             (rc = demo_measure(&dm)) == CLI_OK && (rc = demo_pictures(&dm)) == CLI_OK)
+             (rc = demo_cut(&dm)) == CLI_OK && (rc = demo_measure(&dm)) == CLI_OK &&
+             (rc = demo_pictures(&dm)) == CLI_OK)
         rc = demo_summary(&dm);
     demo_free(&dm);
     return rc;
