@@ -49,6 +49,13 @@ void cli_help_main(void)
     "                     must repeat the first, one period on\n"                                  \
     "  --frame local|axes parametric window frame (default local: rotation invariant)\n"           \
     "  --drop-duplicates  parametric: drop repeated consecutive points (note on stderr)\n"         \
+    "  --corners ANGLE    parametric: cut the curve at points turning by more than\n"              \
+    "                     ANGLE degrees (0 to 180; 0: off); the pieces share the\n"                \
+    "                     corner point (G0 there, C^K elsewhere), u continues\n"                   \
+    "  --gaps nan|DIST    cut at rows holding a NaN (nan), and with DIST also where\n"             \
+    "                     consecutive points (functional: x) are more than DIST\n"                 \
+    "                     apart; every piece is fitted on its own, pieces of one\n"                \
+    "                     point are skipped (a note on stderr counts them)\n"                      \
     "  --threads N        worker threads (default: physical cores or OMP_NUM_THREADS)\n"           \
     "  --engine E         auto, serial, batch or pipeline (same results, to the bit)\n"            \
     "  --pin              pipeline engine: pin its workers to distinct cores\n"                    \
@@ -74,6 +81,11 @@ void cli_help_fit(void)
           "final (2K points later), in bounded memory, with the batch fit's bits.\n"
           "Files, --functional, --closed and the global methods are fitted in batch.\n"
           "\n"
+          "Pieces (--corners, --gaps): one row per input row and a last column 'piece'\n"
+          "(0, 1, ...): a corner row twice (the end of one piece, the start of the\n"
+          "next), a row in no piece (a NaN row, a piece of one point) as NaN with piece\n"
+          "-1, after a gap u starts again at 0. Streams cut the same pieces.\n"
+          "\n"
           "Options:\n" FIT_OPTIONS
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
@@ -83,6 +95,7 @@ void cli_help_fit(void)
           "Examples:\n"
           "  l1spline fit --functional --order 2 data.csv > derivs.csv\n"
           "  l1spline fit --order 2 -o derivs.npy scan.npy\n"
+          "  l1spline fit --order 2 --corners 30 --gaps nan part.csv > pieces.csv\n"
           "  generate | l1spline fit --dim 3 - | consume        (raw float64 in, CSV out)\n",
           stdout);
 }
