@@ -44,11 +44,13 @@ from ._api import (  # noqa: E402  (after the version check, on purpose)
     MAX_ORDER,
     L1Curve,
     L1Spline,
+    Piece,
     Stream,
     StreamPoints,
     default_threads,
     fit_curve,
     fit_functional,
+    fit_pieces,
     stream,
 )
 
@@ -57,10 +59,12 @@ __all__ = [
     "MAX_ORDER",
     "L1Curve",
     "L1Spline",
+    "Piece",
     "Stream",
     "StreamPoints",
     "default_threads",
     "fit_curve",
     "fit_functional",
+    "fit_pieces",
     "stream",
 ]

@@ -306,6 +306,126 @@ def fit_curve(
     return u_out, deriv
 
 
+class Piece(NamedTuple):
+    """One piece of :func:`fit_pieces`: its input rows and its fit."""
+
+    first: int  #: input row of its first point
+    count: int  #: its input rows (a corner row belongs to two pieces)
+    closed: bool  #: the whole closed input, uncut
+    corner: bool  #: it starts at a corner shared with the piece before
+    rows: np.ndarray  #: input row of every fitted point (duplicates dropped)
+    u: np.ndarray  #: parameters (functional data: x)
+    derivs: np.ndarray  #: (K, len(rows), d): ``derivs[j - 1]`` is D^j
+
+
+def _gaps(gaps) -> Tuple[int, float]:
+    """gaps=None, 'nan' or a distance -> (l1s_gaps, gap_distance)."""
+    if gaps is None:
+        return 0, 0.0
+    if isinstance(gaps, str):
+        if gaps != "nan":
+            raise ValueError(f"gaps must be None, 'nan' or a positive distance, not {gaps!r}")
+        return 1, 0.0
+    g = float(gaps)
+    if not (math.isfinite(g) and g > 0):
+        raise ValueError(f"gaps: a distance must be positive and finite, not {g}")
+    return 2, g
+
+
+def fit_pieces(
+    points: ArrayLike,
+    order: int = 1,
+    closed: bool = False,
+    frame: str = "local",
+    drop_duplicates: bool = False,
+    *,
+    corners: float = 0.0,
+    gaps: Union[None, str, float] = None,
+    x: Optional[ArrayLike] = None,
+    param: str = "chordal",
+    threads: Optional[int] = None,
+    engine: str = "auto",
+    chunk: Optional[int] = None,
+    pin: bool = False,
+) -> Tuple[list, int]:
+    """The input cut at sharp corners and dropouts, every piece fitted on its own.
+
+    ``l1s_split_pieces`` then ``l1s_fit_piece`` per piece (README, "After the
+    fit"): the pieces share their corner rows (G0 there, C^K inside), rows
+    holding a NaN belong to no piece, and every piece's derivatives are the
+    bits of fitting its rows alone.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, d)
+        The points (with ``x``: the values y of functional data, n x m).
+    order, closed, frame, drop_duplicates, param, threads, engine, chunk, pin
+        As in :func:`fit_curve`.
+    corners : float, optional
+        Cut at points whose turning angle exceeds this many degrees (0 to
+        180; 0, the default, cuts nowhere). Curves only.
+    gaps : None, 'nan' or float, optional
+        'nan': cut at rows holding a NaN; a distance: also between
+        consecutive points (functional data: x values) further apart.
+    x : array_like, shape (n,), optional
+        Abscissae: functional data (gaps only).
+
+    Returns
+    -------
+    pieces : list of Piece
+        In input order. The parameters continue across a corner (a piece
+        after a gap starts at 0).
+    skipped : int
+        Input rows in no piece (NaN rows, points of one-point pieces).
+
+    Raises
+    ------
+    ValueError
+        Bad options, an infinity (or a NaN without ``gaps``), no piece of two
+        points, and the errors of :func:`fit_curve`.
+    """
+    pts = _as_float64(points, "points")
+    if pts.ndim != 2:
+        raise ValueError(f"points must be 2-D (n points x d coordinates), not of shape {pts.shape}")
+    xa = None
+    if x is not None:
+        xa = _as_float64(x, "x")
+        if xa.shape != (pts.shape[0],):
+            raise ValueError(f"x must be 1-D with one value per row ({pts.shape[0]}), not "
+                             f"of shape {xa.shape}")
+    c = float(corners)
+    if not 0 <= c <= 180:
+        raise ValueError(f"corners must be an angle from 0 to 180 degrees, not {c}")
+    mode, dist = _gaps(gaps)
+    opts = _options(order, closed, frame, drop_duplicates, engine, threads, chunk, pin, param)
+    raw, skipped = _ext.split_pieces(pts, xa, *opts, c / 180.0 * math.pi, mode, dist)
+    pieces = []
+    u0 = 0.0
+    n = pts.shape[0]
+    for first, count, pclosed, corner in raw:
+        if xa is not None:
+            sl = slice(first, first + count)
+            one = (opts[0], int(bool(pclosed))) + opts[2:]
+            derivs = _ext.fit_functional(xa[sl], np.ascontiguousarray(pts[sl]), *one)
+            rows = np.arange(first, first + count)
+            u = xa[sl].copy()
+        else:
+            u, derivs = _ext.fit_piece(pts, (first, count, pclosed, corner),
+                                       u0 if corner else 0.0, *opts)
+            if pclosed:
+                idx = np.arange(n)
+            else:
+                cyc = n - 1 if closed and n >= 2 and np.array_equal(pts[0], pts[-1]) else n
+                idx = (first + np.arange(count)) % cyc
+            seq = pts[idx]
+            keep = np.ones(len(idx), dtype=bool)
+            keep[1:] = np.any(seq[1:] != seq[:-1], axis=1)
+            rows = idx[keep]
+            u0 = float(u[-1])
+        pieces.append(Piece(first, count, bool(pclosed), bool(corner), rows, u, derivs))
+    return pieces, skipped
+
+
 def default_threads() -> int:
     """The library's default thread count (``l1s_default_threads``).
 

@@ -23,6 +23,13 @@ def curve_fit(points: np.ndarray, u: Optional[np.ndarray], order: int, closed: i
 def curve_fit_functional(x: np.ndarray, y: np.ndarray, order: int, closed: int, frame: int,
                          drop_duplicates: int, engine: int, threads: int, chunk: int,
                          pin: bool, param: int, method: Any = ...) -> "Curve": ...
+def split_pieces(points: np.ndarray, x: Optional[np.ndarray], order: int, closed: int,
+                 frame: int, drop_duplicates: int, engine: int, threads: int, chunk: int,
+                 pin: bool, param: int, corner_angle: float, gaps: int,
+                 gap_distance: float) -> Tuple[list, int]: ...
+def fit_piece(points: np.ndarray, piece: Tuple[int, int, int, int], u0: float, order: int,
+              closed: int, frame: int, drop_duplicates: int, engine: int, threads: int,
+              chunk: int, pin: bool, param: int) -> Tuple[np.ndarray, np.ndarray]: ...
 def time_fit_functional(x: np.ndarray, y: np.ndarray, reps: int, order: int, closed: int,
                         frame: int, drop_duplicates: int, engine: int, threads: int, chunk: int,
                         pin: bool, param: int) -> float: ...

@@ -956,7 +956,135 @@ static PyObject *ext_time_fit_functional(PyObject *self, PyObject *args)
                               1e-9 * (double)(b.tv_nsec - a.tv_nsec));
 }
 
+/* ---------------------------------------------------------------------- */
+/* Pieces: corners and dropouts                                            */
+
+/* split_pieces(points, x, *options, corner_angle, gaps, gap_distance) ->
+ * ([(first, count, closed, corner), ...], skipped); x None for a curve,
+ * else the abscissae of functional data (points are then y). */
+static PyObject *ext_split_pieces(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *po, *xo;
+    l1s_options o;
+    l1s_options_init(&o);
+    int frame_arg = 0, engine_arg = 0, param_arg = 0;
+    Py_ssize_t chunk_arg = 0;
+    if (!PyArg_ParseTuple(args, "OO" OPTION_FORMAT "did", &po, &xo, OPTION_ARGS(&o),
+                          &o.corner_angle, &o.gaps, &o.gap_distance) ||
+        finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg))
+        return NULL;
+    PyArrayObject *p = input_array(po, 2, "points"), *x = NULL;
+    if (!p)
+        return NULL;
+    if (xo != Py_None && !(x = input_array(xo, 1, "x")))
+        return NULL;
+    size_t n = dim_of(p, 0), d = dim_of(p, 1), count = 0, skipped = 0;
+    if (x && dim_of(x, 0) != n)
+        return PyErr_Format(PyExc_ValueError, "y has %zu rows for %zu abscissae", n, dim_of(x, 0));
+    l1s_report rep;
+    l1s_status st;
+    l1s_piece *pc = NULL;
+    for (int pass = 0; pass < 2; pass++) {
+        size_t cap = pass ? count : 0;
+        if (pass && !(pc = PyMem_Malloc((count ? count : 1) * sizeof *pc)))
+            return PyErr_NoMemory();
+        Py_BEGIN_ALLOW_THREADS;
+        st = x ? l1s_split_pieces_functional(n, d, data_of(x), data_of(p), &o, cap, pc, &count,
+                                             &skipped, &rep)
+               : l1s_split_pieces(n, d, data_of(p), &o, cap, pc, &count, &skipped, &rep);
+        Py_END_ALLOW_THREADS;
+        if (st != L1S_OK) {
+            PyMem_Free(pc);
+            return raise_status(st, where_report(st, &rep));
+        }
+    }
+    PyObject *list = PyList_New((Py_ssize_t)count);
+    for (size_t k = 0; list && k < count; k++) {
+        PyObject *t = Py_BuildValue("(nnii)", (Py_ssize_t)pc[k].first, (Py_ssize_t)pc[k].count,
+                                    pc[k].closed, pc[k].corner);
+        if (!t) {
+            Py_CLEAR(list);
+            break;
+        }
+        PyList_SET_ITEM(list, (Py_ssize_t)k, t);
+    }
+    PyMem_Free(pc);
+    return list ? Py_BuildValue("(Nn)", list, (Py_ssize_t)skipped) : NULL;
+}
+
+/* fit_piece(points, (first, count, closed, corner), u0, *options) ->
+ * (u, deriv (K, rows, d)): l1s_fit_piece. */
+static PyObject *ext_fit_piece(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *po;
+    l1s_options o;
+    l1s_options_init(&o);
+    int frame_arg = 0, engine_arg = 0, param_arg = 0;
+    Py_ssize_t chunk_arg = 0, first, cnt;
+    l1s_piece pc;
+    double u0;
+    if (!PyArg_ParseTuple(args, "O(nnii)d" OPTION_FORMAT, &po, &first, &cnt, &pc.closed, &pc.corner,
+                          &u0, OPTION_ARGS(&o)) ||
+        finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg))
+        return NULL;
+    PyArrayObject *p = input_array(po, 2, "points");
+    if (!p || !order_ok(o.order))
+        return NULL;
+    if (first < 0 || cnt < 2)
+        return PyErr_Format(PyExc_ValueError, "not a piece: first %zd, count %zd", first, cnt);
+    pc.first = (size_t)first;
+    pc.count = (size_t)cnt;
+    size_t n = dim_of(p, 0), d = dim_of(p, 1);
+    npy_intp dims[3] = {o.order, (npy_intp)cnt, (npy_intp)d};
+    PyArrayObject *deriv = (PyArrayObject *)PyArray_SimpleNew(3, dims, NPY_DOUBLE);
+    PyArrayObject *u_out =
+        deriv ? (PyArrayObject *)PyArray_SimpleNew(1, dims + 1, NPY_DOUBLE) : NULL;
+    if (!u_out) {
+        Py_XDECREF(deriv);
+        return NULL;
+    }
+    l1s_report rep;
+    l1s_status st;
+    Py_BEGIN_ALLOW_THREADS;
+    st = l1s_fit_piece(n, d, data_of(p), &pc, u0, &o, (double *)PyArray_DATA(u_out),
+                       (double *)PyArray_DATA(deriv), &rep);
+    Py_END_ALLOW_THREADS;
+    if (st != L1S_OK) {
+        Py_DECREF(deriv);
+        Py_DECREF(u_out);
+        return raise_status(st, where_report(st, &rep));
+    }
+    if (rep.points < (size_t)cnt) {
+        /* Dropped duplicates: the blocks are compacted to rows = rep.points. */
+        npy_intp small[3] = {o.order, (npy_intp)rep.points, (npy_intp)d};
+        PyArrayObject *packed = (PyArrayObject *)PyArray_SimpleNew(3, small, NPY_DOUBLE);
+        PyArrayObject *u_packed =
+            packed ? (PyArrayObject *)PyArray_SimpleNew(1, small + 1, NPY_DOUBLE) : NULL;
+        if (u_packed) {
+            memcpy(PyArray_DATA(packed), PyArray_DATA(deriv),
+                   (size_t)o.order * rep.points * d * sizeof(double));
+            memcpy(PyArray_DATA(u_packed), PyArray_DATA(u_out), rep.points * sizeof(double));
+        } else {
+            Py_XDECREF(packed);
+            packed = NULL;
+        }
+        Py_DECREF(deriv);
+        Py_DECREF(u_out);
+        if (!packed)
+            return NULL;
+        deriv = packed;
+        u_out = u_packed;
+    }
+    return Py_BuildValue("(NN)", (PyObject *)u_out, (PyObject *)deriv);
+}
+
 static PyMethodDef ext_methods[] = {
+    {"split_pieces", ext_split_pieces, METH_VARARGS,
+     "split_pieces(points, x, *options, corner_angle, gaps, gap_distance) -> (pieces, skipped)."},
+    {"fit_piece", ext_fit_piece, METH_VARARGS,
+     "fit_piece(points, piece, u0, *options) -> (u, deriv (K, rows, d))."},
     {"fit_functional", ext_fit_functional, METH_VARARGS,
      "fit_functional(x, y, *options) -> deriv (K, n, m)."},
     {"fit_curve", ext_fit_curve, METH_VARARGS,
