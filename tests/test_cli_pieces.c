@@ -110,9 +110,7 @@ static void test_gaps_nan(void **state)
     const char *in = tc_write_text("g.csv", text);
     TC_RUN(&r, "fit", "--gaps", "nan", in, "-o", tc_path("g.out.csv"));
     assert_int_equal(r.status, 0);
-    assert_string_equal(r.err,
-                        "l1spline: 3 pieces (0 corners); 4 rows in no piece (written with piece "
-                        "-1)\n");
+    assert_string_equal(r.err, "l1spline: 3 pieces (0 corners); 4 rows in no piece\n");
     tc_free(&r);
     /* Without --gaps a NaN is an error at its line. */
     TC_RUN(&r, "fit", in);

@@ -437,9 +437,9 @@ static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_prog
     if (rc == CLI_OK && !cli_out_failed(out))
         rc = cli_writer_end(&s->w);
     if (rc == CLI_OK && cli_cuts(o) && !o->quiet)
-        cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece (written with piece -1)",
-                  s->pieces, s->pieces == 1 ? "" : "s", s->corners, s->corners == 1 ? "" : "s",
-                  s->loose, s->loose == 1 ? "" : "s");
+        cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece", s->pieces,
+                  s->pieces == 1 ? "" : "s", s->corners, s->corners == 1 ? "" : "s", s->loose,
+                  s->loose == 1 ? "" : "s");
     if (rc == CLI_OK)
         dropped_note(o, s->pushed + s->corners - s->delivered);
     free(s->last);

@@ -20,6 +20,7 @@
 #include "help.h"
 #include "opts.h"
 #include "out.h"
+#include "pieces.h"
 #include "progress.h"
 #include "writer.h"
 
@@ -64,6 +65,7 @@ typedef struct sample_rows {
     const double *t, *out, *kappa;
     size_t dim;
     int derivs;
+    double piece; /* pieces: the last column; else -1 (no column) */
 } sample_rows;
 
 static void sample_row(const void *ctx, size_t r, double *vals)
@@ -74,6 +76,8 @@ static void sample_row(const void *ctx, size_t r, double *vals)
     memcpy(vals + 1, s->out + r * w, w * sizeof(double));
     if (s->kappa)
         vals[1 + w] = s->kappa[r];
+    if (s->piece >= 0)
+        vals[1 + w + (s->kappa ? 1 : 0)] = s->piece;
 }
 
 /* Curvature of the graph x -> (x, y(x)) of functional data, from y' and
@@ -106,13 +110,22 @@ typedef struct sampler {
     int threads;
     cli_progress *prog;
     size_t chunk; /* samples per chunk */
+    double piece; /* pieces (sample_pieces): the current one; else -1 */
+    int begun;    /* pieces: the table's header is written */
 } sampler;
 
 /* The table's header, once the number of samples is known. */
 static int begin(sampler *s, size_t count)
 {
     size_t n;
+    if (s->begun)
+        return CLI_OK; /* pieces: one table, begun by the first */
     char **names = cli_output_names(s->dt, s->o->derivs, s->o->curvature, &n);
+    if (names && s->piece >= 0) {
+        names = cli_pieces_names(names, &n);
+        count = SIZE_MAX; /* the pieces' rows: known at the end */
+        s->begun = 1;
+    }
     if (!names) {
         cli_error("out of memory");
         return CLI_INTERNAL;
@@ -149,7 +162,7 @@ static int emit(sampler *s, size_t count)
     if (have != want)
         for (size_t k = 0; k < count; k++)
             memmove(s->out + k * want, s->out + k * have, want * sizeof(double));
-    sample_rows r = {s->t, s->out, o->curvature ? s->kappa : NULL, dim, o->derivs};
+    sample_rows r = {s->t, s->out, o->curvature ? s->kappa : NULL, dim, o->derivs, s->piece};
     return cli_writer_rows(&s->w, count, sample_row, &r);
 }
 
@@ -342,16 +355,58 @@ static int sampler_buffers(sampler *s)
     return CLI_INTERNAL;
 }
 
+static int sample_one(sampler *s, l1s_curve *curve);
+
+/* --corners, --gaps: every piece sampled as a curve of its own (--count M:
+ * M samples a piece; --step: from each piece's start), one table with a
+ * last column "piece". */
+static int sample_pieces(sampler *s)
+{
+    const cli_opts *o = s->o;
+    if (o->mode == CLI_SAMPLE_AT) {
+        cli_error("sample: --at with --corners or --gaps: parameters are per piece; use --count "
+                  "or --step");
+        return CLI_INPUT;
+    }
+    cli_pieces p;
+    int rc = cli_fit_pieces(o, (cli_data *)s->dt, &p, s->prog);
+    for (size_t k = 0; rc == CLI_OK && k < p.count; k++) {
+        l1s_curve *curve = NULL;
+        s->piece = (double)k;
+        if ((rc = cli_piece_curve(o, &p, s->dt, k, &curve)) == CLI_OK)
+            rc = sample_one(s, curve); /* frees the curve */
+    }
+    if (rc == CLI_OK)
+        rc = cli_writer_end(&s->w);
+    cli_progress_end(s->prog);
+    cli_pieces_free(&p);
+    return rc;
+}
+
 /* Fits the loaded data and writes the samples. */
 static int sample_curve(sampler *s)
 {
     const cli_opts *o = s->o;
     l1s_report rep;
     l1s_curve *curve = NULL;
-    arclen a = {0};
+    if (cli_cuts(o))
+        return sample_pieces(s);
     int rc = cli_fit_curve(o, (cli_data *)s->dt, &curve, &rep, s->prog);
     if (rc != CLI_OK)
         return rc;
+    if ((rc = sample_one(s, curve)) == CLI_OK)
+        rc = cli_writer_end(&s->w);
+    cli_progress_end(s->prog);
+    return rc;
+}
+
+/* Writes the samples of one curve (and frees it); the table's end is the
+ * caller's. */
+static int sample_one(sampler *s, l1s_curve *curve)
+{
+    const cli_opts *o = s->o;
+    arclen a = {0};
+    int rc;
     s->curve = curve;
     if (o->curvature && o->functional && s->nd < 2)
         s->nd = 2;
@@ -365,9 +420,6 @@ static int sample_curve(sampler *s)
     rc = o->mode == CLI_SAMPLE_COUNT  ? run_count(s, &a)
          : o->mode == CLI_SAMPLE_STEP ? run_step(s, &a)
                                       : run_at(s, &a);
-    if (rc == CLI_OK)
-        rc = cli_writer_end(&s->w);
-    cli_progress_end(s->prog);
 end:
     arclen_free(&a);
     free(s->t);
@@ -403,7 +455,8 @@ int cli_cmd_sample(int argc, char **argv)
                      .fmt = fmt,
                      .dt = &dt,
                      .threads = cli_threads(&o),
-                     .prog = prog};
+                     .prog = prog,
+                     .piece = -1};
         /* Before the fit: a --count that cannot fit where it goes. */
         if (o.mode != CLI_SAMPLE_COUNT ||
             (rc = check_output_room(&s, o.count, "--count")) == CLI_OK)

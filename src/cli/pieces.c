@@ -194,9 +194,8 @@ int cli_fit_pieces(const cli_opts *o, cli_data *dt, cli_pieces *out, cli_progres
         size_t corners = 0;
         for (size_t i = 0; i < count; i++)
             corners += out->p[i].piece.corner;
-        cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece (written with piece -1)",
-                  count, count == 1 ? "" : "s", corners, corners == 1 ? "" : "s", out->skipped,
-                  out->skipped == 1 ? "" : "s");
+        cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece", count, count == 1 ? "" : "s",
+                  corners, corners == 1 ? "" : "s", out->skipped, out->skipped == 1 ? "" : "s");
     }
     if (o->drop_duplicates && !o->quiet)
         cli_error("dropped %zu duplicate point%s", out->dropped, out->dropped == 1 ? "" : "s");
