@@ -224,12 +224,56 @@ static void test_usage_errors(void **state)
     tc_free(&r);
 }
 
+/* sample: every piece a curve of its own, its samples those of its rows
+ * sampled alone (a piece after a gap starts at u = 0); plot: the pieces. */
+static void test_sample_and_plot(void **state)
+{
+    (void)state;
+    const char *G = "0,0\n1,0.5\n2,0\n3,1\nnan,nan\n5,1\n6,3\n7,2\n";
+    tc_table t, a;
+    int st;
+    fit_table(G,
+              (const char *const[]){"sample", "--order", "2", "--gaps", "nan", "--count", "7",
+                                    "--derivs", "1", "-", NULL},
+              &t, &st);
+    assert_int_equal(st, 0);
+    assert_string_equal(t.header, "u,x,y,d1_x,d1_y,piece");
+    assert_int_equal(t.rows, 14);
+    fit_table(
+        "5,1\n6,3\n7,2\n",
+        (const char *const[]){"sample", "--order", "2", "--count", "7", "--derivs", "1", "-", NULL},
+        &a, &st);
+    assert_int_equal(st, 0);
+    for (size_t r = 0; r < 7; r++) {
+        assert_true(at(&t, r, 5) == 0 && at(&t, 7 + r, 5) == 1);
+        for (size_t c = 0; c < 5; c++)
+            assert_true(tc_same_bits(at(&t, 7 + r, c), at(&a, r, c)));
+    }
+    tc_table_free(&t);
+    tc_table_free(&a);
+    tc_result r;
+    const char *in = tc_write_text("p.csv", G), *svg = tc_path("p.svg");
+    TC_RUN(&r, "plot", "--gaps", "nan", in, "-o", svg);
+    assert_int_equal(r.status, 0);
+    assert_true(tc_xml_ok(svg));
+    char *text = tc_read(svg, NULL);
+    assert_non_null(strstr(text, "data: 7 points"));
+    free(text);
+    tc_free(&r);
+    TC_RUN(&r, "plot", "--gaps", "nan", "--curvature", in, "-o", svg);
+    assert_int_equal(r.status, 2);
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--gaps", "nan", "--at", in, in);
+    assert_int_equal(r.status, 2);
+    tc_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_corner_sharp),        cmocka_unit_test(test_gaps_nan),
         cmocka_unit_test(test_stream_equals_batch), cmocka_unit_test(test_closed_and_functional),
-        cmocka_unit_test(test_usage_errors),
+        cmocka_unit_test(test_usage_errors),        cmocka_unit_test(test_sample_and_plot),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }

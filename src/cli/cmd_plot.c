@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "data.h"
+#include "pieces.h"
 
 #define COLOUR_L1 "#1f5fbf"
 #define COLOUR_CUBIC "#d62728"
@@ -101,6 +102,7 @@ int cli_cmd_plot(int argc, char **argv)
     cli_data dt;
     l1s_curve *curve = NULL, *global = NULL;
     cli_cubic cubic = {0};
+    cli_piece_curves pcs = {0};
     if ((rc = cli_data_load(&o, &dt, prog)) != CLI_OK)
         goto end;
     size_t d = dt.dim;
@@ -111,7 +113,8 @@ int cli_cmd_plot(int argc, char **argv)
         goto end;
     }
     l1s_report rep;
-    if ((rc = cli_fit_curve(&o, &dt, &curve, &rep, prog)) != CLI_OK)
+    if (cli_cuts(&o) ? (rc = cli_fit_piece_curves(&o, &dt, &pcs, prog)) != CLI_OK
+                     : (rc = cli_fit_curve(&o, &dt, &curve, &rep, prog)) != CLI_OK)
         goto end;
     if (o.functional && d > 1 && !o.quiet)
         cli_error("plot: drawing column %s, the first of %zu value columns", dt.names[1], d);
@@ -119,7 +122,12 @@ int cli_cmd_plot(int argc, char **argv)
     cli_plot pl;
     char title[512], l1[128], gl[128];
     describe(l1, sizeof l1, o.method, o.order);
-    describe_plot(&pl, &o, &dt, curve, l1);
+    describe_plot(&pl, &o, &dt, curve ? curve : pcs.curve[0], l1);
+    if (!curve) { /* pieces: all their points, one curve of pieces */
+        pl.n = pcs.rows, pl.p = pcs.pts, pl.x = pl.x ? pcs.u : NULL;
+        pl.more = (const l1s_curve *const *)pcs.curve + 1;
+        pl.nmore = pcs.p.count - 1;
+    }
     if ((o.compare & CLI_COMPARE_CUBIC) && (rc = add_cubic(&pl, &o, curve, &cubic, prog)) != CLI_OK)
         goto end;
     if (o.compare & CLI_COMPARE_GLOBAL) {
@@ -147,6 +155,7 @@ end:
     cli_cubic_free(&cubic);
     l1s_curve_free(curve);
     l1s_curve_free(global);
+    cli_piece_curves_free(&pcs);
     cli_data_free(&dt);
     if (rc == CLI_OK || cli_out_failed(out))
         return cli_out_commit(out);

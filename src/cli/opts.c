@@ -543,6 +543,11 @@ static int check(int cmd, cli_opts *o)
         cli_error("%s: --corners applies to parametric curves, not with --functional", o->command);
         return CLI_INPUT;
     }
+    if (cmd == CLI_CMD_PLOT && cli_cuts(o) && (o->curvature || o->compare)) {
+        cli_error("plot: --corners and --gaps draw the pieces only, without --curvature or "
+                  "--compare");
+        return CLI_INPUT;
+    }
     if (cli_cuts(o) && o->method != CLI_METHOD_LOCAL) {
         cli_error("%s: --corners and --gaps work with --method local only", o->command);
         return CLI_INPUT;

@@ -271,3 +271,44 @@ char **cli_pieces_names(char **names, size_t *n)
     ++*n;
     return more;
 }
+
+void cli_piece_curves_free(cli_piece_curves *c)
+{
+    for (size_t k = 0; c->curve && k < c->p.count; k++)
+        l1s_curve_free(c->curve[k]);
+    free(c->curve);
+    free(c->pts);
+    free(c->u);
+    cli_pieces_free(&c->p);
+    memset(c, 0, sizeof *c);
+}
+
+int cli_fit_piece_curves(const cli_opts *o, cli_data *dt, cli_piece_curves *out, cli_progress *prog)
+{
+    memset(out, 0, sizeof *out);
+    int rc = cli_fit_pieces(o, dt, &out->p, prog);
+    if (rc != CLI_OK)
+        return rc;
+    const cli_pieces *p = &out->p;
+    size_t dim = p->dim, rows = 0;
+    for (size_t k = 0; k < p->count; k++)
+        rows += p->p[k].rows;
+    out->curve = calloc(p->count, sizeof *out->curve);
+    out->pts = malloc((rows ? rows : 1) * dim * sizeof(double));
+    out->u = malloc((rows ? rows : 1) * sizeof(double));
+    if (!out->curve || !out->pts || !out->u) {
+        cli_error("out of memory");
+        return CLI_INTERNAL;
+    }
+    for (size_t k = 0; k < p->count && rc == CLI_OK; k++) {
+        const cli_piece_fit *f = &p->p[k];
+        /* A corner row once: the first row of a piece after a corner is the
+         * last of the one before. */
+        for (size_t i = f->piece.corner && k > 0 ? 1 : 0; i < f->rows; i++, out->rows++) {
+            memcpy(out->pts + out->rows * dim, dt->y + f->src[i] * dim, dim * sizeof(double));
+            out->u[out->rows] = f->u[i];
+        }
+        rc = cli_piece_curve(o, p, dt, k, &out->curve[k]);
+    }
+    return rc;
+}

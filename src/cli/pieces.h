@@ -64,6 +64,22 @@ void cli_pieces_table_row(const cli_pieces *p, const cli_data *dt, size_t k, dou
 int cli_piece_curve(const cli_opts *o, const cli_pieces *p, const cli_data *dt, size_t i,
                     l1s_curve **curve);
 
+/* The pieces as curves, for pictures: every piece's curve, and the points
+ * in pieces (each input row once, in table order: rows x dim) with their
+ * parameters (functional data: x). */
+typedef struct cli_piece_curves {
+    cli_pieces p;
+    l1s_curve **curve; /* p.count */
+    double *pts, *u;
+    size_t rows;
+} cli_piece_curves;
+
+/* cli_fit_pieces, then the curves and points of *out (freed with
+ * cli_piece_curves_free, also on failure). */
+int cli_fit_piece_curves(const cli_opts *o, cli_data *dt, cli_piece_curves *out,
+                         cli_progress *prog);
+void cli_piece_curves_free(cli_piece_curves *c);
+
 /* names (n of them, malloc'ed as cli_output_names makes them) with a last
  * column "piece" appended; NULL when out of memory (names then freed). */
 char **cli_pieces_names(char **names, size_t *n);

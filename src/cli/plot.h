@@ -42,6 +42,10 @@ typedef struct cli_plot {
     size_t max_vertices; /* per curve polyline */
     size_t max_markers;
     size_t max_teeth;
+    /* Further l1spline curves drawn as part of curves[0], in its style
+     * (plot --corners/--gaps: the pieces after the first; no comb). */
+    const l1s_curve *const *more;
+    size_t nmore;
 } cli_plot;
 
 /* Writes the picture to out: CLI_OK, or the exit status after a one-line

@@ -330,13 +330,25 @@ static int draw_curve(const cli_plot *pl, const plot_view *v, const cli_curve_vi
                     v->T + v->PH + CLIP_PAD};
     plot_poly raw = {0};
     int rc = -1;
-    if (initial_samples(pl, v, cv, pad, &raw, &art->segments) < 0 ||
-        refine(pl, v, cv, pad, &raw) < 0)
-        goto done;
-    for (size_t k = 0; k < raw.npieces; k++) {
-        size_t a = raw.start[k], b = raw.start[k + 1];
-        if (plot_clip_polyline(raw.X + a, raw.Y + a, raw.t + a, b - a, pad, &art->line) < 0)
+    art->segments = 0;
+    /* The curve, then for curves[0] every further piece (pl->more), into
+     * one line. */
+    size_t nmore = cv == &pl->curves[0] ? pl->nmore : 0;
+    for (size_t m = 0; m <= nmore; m++) {
+        cli_curve_view one = *cv;
+        size_t segments;
+        if (m > 0)
+            one.curve = pl->more[m - 1];
+        plot_poly_free(&raw);
+        if (initial_samples(pl, v, &one, pad, &raw, &segments) < 0 ||
+            refine(pl, v, &one, pad, &raw) < 0)
             goto done;
+        art->segments += segments;
+        for (size_t k = 0; k < raw.npieces; k++) {
+            size_t a = raw.start[k], b = raw.start[k + 1];
+            if (plot_clip_polyline(raw.X + a, raw.Y + a, raw.t + a, b - a, pad, &art->line) < 0)
+                goto done;
+        }
     }
     if (plot_poly_finish(&art->line) < 0)
         goto done;
