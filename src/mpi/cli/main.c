@@ -720,6 +720,11 @@ static int cmd_fit(run *R, int argc, char **argv)
             cli_method_name(o->method));
         return CLI_INPUT;
     }
+    if (cli_cuts(o)) {
+        SAY(R, "fit: --corners and --gaps cut the input into pieces: fit them with l1spline "
+               "(l1spline-mpi fits one sequence)");
+        return CLI_INPUT;
+    }
     if (o->stream > 0) {
         SAY(R, "fit: --stream reads standard input; l1spline-mpi reads a file (leave it out)");
         return CLI_INPUT;
