@@ -321,7 +321,7 @@ L1S_API l1s_status l1s_fit_piece(size_t n, size_t d, const double *points, const
     }
     const double *rows_p = points + first * d;
     double *gathered = NULL;
-    if (!piece->closed && first + count > N) {
+    if (!piece->closed && N > 0 && first + count > N) {
         /* Through the seam of a closed input: the rows in order. */
         if (count > SIZE_MAX / sizeof(double) / d)
             return l1s_fail(report, L1S_ERR_OVERFLOW, 0, 0);
