@@ -307,6 +307,8 @@ L1S_API l1s_status l1s_fit_piece(size_t n, size_t d, const double *points, const
         return l1s_fail(report, st, 0, 0);
     if (!isfinite(u0))
         return l1s_fail(report, L1S_ERR_ARG, 0, 0);
+    if (n < 2)
+        return l1s_fail(report, L1S_ERR_TOO_FEW, n, 0);
     size_t N = n, first = piece->first, count = piece->count;
     if (piece->closed) {
         if (!opt.closed || first != 0 || count != n)
@@ -321,7 +323,7 @@ L1S_API l1s_status l1s_fit_piece(size_t n, size_t d, const double *points, const
     }
     const double *rows_p = points + first * d;
     double *gathered = NULL;
-    if (!piece->closed && N > 0 && first + count > N) {
+    if (!piece->closed && first + count > N) {
         /* Through the seam of a closed input: the rows in order. */
         if (count > SIZE_MAX / sizeof(double) / d)
             return l1s_fail(report, L1S_ERR_OVERFLOW, 0, 0);
