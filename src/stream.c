@@ -314,12 +314,12 @@ static l1s_status accept(l1s_stream *s, const double *p)
             s->pushed++;
             return L1S_OK;
         }
-        if (s->gap > 0 && l1s_chord(prev, p, d) > s->gap) {
+        if (s->cuts && s->gap > 0 && l1s_chord(prev, p, d) > s->gap) {
             if ((st = end_piece(s)) != L1S_OK)
                 return st;
             return accept(s, p); /* the first knot of the next piece */
         }
-        if (m >= 2 && l1s_is_corner(ring_row(s, 0, m - 2), prev, p, d, s->angle)) {
+        if (s->angle > 0 && m >= 2 && l1s_is_corner(ring_row(s, 0, m - 2), prev, p, d, s->angle)) {
             if ((st = corner_cut(s)) != L1S_OK)
                 return st;
             return accept(s, p); /* the corner's successor, in the new piece */

@@ -237,6 +237,7 @@ typedef struct streamer {
     /* pieces: the last row delivered, corners (rows delivered twice) */
     size_t last_row, corners;
     size_t pieces, loose; /* pieces seen, rows in no piece */
+    int cuts;             /* cli_cuts(o): a piece column */
 } streamer;
 
 static size_t ring_line(const void *ctx, size_t point)
@@ -257,7 +258,7 @@ static int deliver(void *user, size_t index, double u, const double *derivs)
     streamer *s = user;
     size_t w = ((size_t)s->o->order + 1) * s->d;
     s->row[0] = u;
-    if (cli_cuts(s->o)) {
+    if (s->cuts) {
         /* The piece column; a row in no piece is NaN but its piece, -1. */
         size_t piece = SIZE_MAX, row = 0;
         (void)l1s_stream_current(s->st, &piece, &row);
@@ -417,6 +418,7 @@ static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_prog
         return CLI_INTERNAL;
     }
     s->o = o;
+    s->cuts = cli_cuts(o);
     l1s_status ls = L1S_OK;
     int rc = stream_open(s, ofmt, out, prog);
     if (rc == CLI_OK)
