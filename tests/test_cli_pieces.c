@@ -268,12 +268,40 @@ static void test_sample_and_plot(void **state)
     tc_free(&r);
 }
 
+/* The demo measures the corner bend without and with the cut. */
+static void test_demo_corners(void **state)
+{
+    (void)state;
+    tc_result r;
+    const char *dir = tc_path("demo");
+    TC_RUN(&r, "demo", "--points", "5000", "--out", dir, "-q");
+    assert_int_equal(r.status, 0);
+    const char *uncut = strstr(r.out, "  L1 spline:    "), *cut = strstr(r.out, "corner points): ");
+    assert_non_null(uncut);
+    uncut = strstr(uncut + 1, "  L1 spline:    "); /* the corners' line, after the runs' */
+    assert_non_null(uncut);
+    assert_non_null(cut);
+    double bend = strtod(uncut + strlen("  L1 spline:    "), NULL),
+           kept = strtod(cut + strlen("corner points): "), NULL);
+    print_message("corner bend: uncut %g h, cut %g h\n", bend, kept);
+    assert_true(bend > 0.05 && bend < 0.2);
+    assert_true(kept < 1e-9);
+    char path[600];
+    snprintf(path, sizeof path, "%s/corners.svg", dir);
+    assert_true(tc_xml_ok(path));
+    char *svg = tc_read(path, NULL);
+    assert_non_null(strstr(svg, "--corners 30: the pieces, G0 at the corner"));
+    free(svg);
+    tc_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_corner_sharp),        cmocka_unit_test(test_gaps_nan),
         cmocka_unit_test(test_stream_equals_batch), cmocka_unit_test(test_closed_and_functional),
         cmocka_unit_test(test_usage_errors),        cmocka_unit_test(test_sample_and_plot),
+        cmocka_unit_test(test_demo_corners),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }
