@@ -272,9 +272,11 @@ typedef struct l1s_piece {
  * Without cutting options the whole input is one piece. Errors:
  * L1S_ERR_NULL, _DIM, _ORDER, _ARG (options; corners of functional data;
  * cuts of closed functional data), _NOT_FINITE (an infinity, or a NaN
- * without gaps: report->index its row), _DUPLICATE, _NOT_INCREASING
- * (functional: x not increasing across rows of one piece), _TOO_FEW (no
- * piece of 2 distinct points). report may be NULL.
+ * without gaps: report->index its row), _DUPLICATE (without
+ * drop_duplicates; the second of the two rows), _TOO_FEW (no piece of 2
+ * distinct points; also n < 2). The rows of a piece are not checked
+ * further (functional x increasing, say): its fit does that. report may
+ * be NULL. O(n), no allocation.
  */
 L1S_API l1s_status l1s_split_pieces(size_t n, size_t d, const double *points,
                                     const l1s_options *options, size_t capacity, l1s_piece *pieces,
