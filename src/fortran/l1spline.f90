@@ -43,6 +43,10 @@ module l1spline
     enum, bind(c)
         enumerator :: L1S_PARAM_CHORDAL = 0, L1S_PARAM_CENTRIPETAL = 1, L1S_PARAM_UNIFORM = 2
     end enum
+    ! enum l1s_gaps
+    enum, bind(c)
+        enumerator :: L1S_GAPS_NONE = 0, L1S_GAPS_NAN = 1, L1S_GAPS_DISTANCE = 2
+    end enum
     integer(c_int), parameter :: L1S_MAX_ORDER = 16
 
     public :: L1S_OK, L1S_ERR_NULL, L1S_ERR_TOO_FEW, L1S_ERR_DIM, L1S_ERR_ORDER, &
@@ -52,6 +56,7 @@ module l1spline
     public :: L1S_FRAME_LOCAL, L1S_FRAME_AXES
     public :: L1S_ENGINE_AUTO, L1S_ENGINE_SERIAL, L1S_ENGINE_BATCH, L1S_ENGINE_PIPELINE
     public :: L1S_PARAM_CHORDAL, L1S_PARAM_CENTRIPETAL, L1S_PARAM_UNIFORM
+    public :: L1S_GAPS_NONE, L1S_GAPS_NAN, L1S_GAPS_DISTANCE
     public :: L1S_MAX_ORDER
 
     ! struct l1s_options: initialise with l1s_options_init, then set fields.
@@ -68,6 +73,9 @@ module l1spline
         integer(c_size_t) :: chunk
         integer(c_int) :: pin
         integer(c_int) :: param
+        real(c_double) :: corner_angle
+        integer(c_int) :: gaps
+        real(c_double) :: gap_distance
     end type l1s_options
 
     ! struct l1s_report (index and column are 0-based).

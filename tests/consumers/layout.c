@@ -21,6 +21,9 @@ int main(void)
     FIELD(l1s_options, chunk);
     FIELD(l1s_options, pin);
     FIELD(l1s_options, param);
+    FIELD(l1s_options, corner_angle);
+    FIELD(l1s_options, gaps);
+    FIELD(l1s_options, gap_distance);
     printf("l1s_report,%zu\n", sizeof(l1s_report));
     FIELD(l1s_report, index);
     FIELD(l1s_report, column);
