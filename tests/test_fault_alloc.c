@@ -103,9 +103,9 @@ static run run_failing(const char *const *argv, long k, long *count, const char 
 static void test_library(void **state)
 {
     (void)state;
-    static const char *const what[] = {"fit", "curve", "stream"};
+    static const char *const what[] = {"fit", "curve", "stream", "pieces"};
     static const char *const engines[] = {"serial", "batch", "pipeline"};
-    for (size_t w = 0; w < 3; w++)
+    for (size_t w = 0; w < 4; w++)
         for (size_t e = 0; e < 3; e++) {
             const char *argv[] = {driver, what[w], engines[e], NULL};
             long total;
@@ -201,6 +201,13 @@ static void test_cli_fit(void **state)
              out, NULL);
     /* The stream, from a file given as standard input. */
     cli_loop((const char *const[]){"fit", "--stream", "--order", "2", "-", NULL}, NULL, curve_csv);
+    /* Pieces: batch and stream. */
+    out = tc_path("pieces.csv");
+    cli_loop((const char *const[]){"fit", "-q", "--corners", "30", "--gaps", "nan", "-o", out,
+                                   curve_csv, NULL},
+             out, NULL);
+    cli_loop((const char *const[]){"fit", "-q", "--stream", "--corners", "30", "-", NULL}, NULL,
+             curve_csv);
 }
 
 static void test_cli_sample(void **state)

@@ -188,6 +188,8 @@ static int fit_pieces(const cli_opts *o, cli_data *dt, cli_format ofmt, cli_out 
         if (rc == CLI_OK)
             rc = cli_writer_end(&w);
         cli_progress_end(prog);
+        if (rc == CLI_OK)
+            cli_pieces_note(o, &p);
     }
     cli_names_free(names, nnames);
     cli_pieces_free(&p);

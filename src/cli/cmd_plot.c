@@ -150,6 +150,8 @@ int cli_cmd_plot(int argc, char **argv)
     cli_progress_begin(prog, "drawing", 0, CLI_UNIT_NONE);
     rc = cli_plot_svg(out, &pl);
     cli_progress_end(prog);
+    if (rc == CLI_OK && !curve)
+        cli_pieces_note(&o, &pcs.p);
 end:
     cli_progress_free(prog);
     cli_cubic_free(&cubic);

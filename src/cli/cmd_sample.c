@@ -379,6 +379,8 @@ static int sample_pieces(sampler *s)
     if (rc == CLI_OK)
         rc = cli_writer_end(&s->w);
     cli_progress_end(s->prog);
+    if (rc == CLI_OK)
+        cli_pieces_note(o, &p);
     cli_pieces_free(&p);
     return rc;
 }

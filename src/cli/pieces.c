@@ -190,19 +190,24 @@ int cli_fit_pieces(const cli_opts *o, cli_data *dt, cli_pieces *out, cli_progres
         return cli_fit_failed(o, dt, st, &rep, &m);
     if (layout(o, dt, out) != CLI_OK)
         goto nomem;
-    if (!o->quiet) {
-        size_t corners = 0;
-        for (size_t i = 0; i < count; i++)
-            corners += out->p[i].piece.corner;
-        cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece", count, count == 1 ? "" : "s",
-                  corners, corners == 1 ? "" : "s", out->skipped, out->skipped == 1 ? "" : "s");
-    }
-    if (o->drop_duplicates && !o->quiet)
-        cli_error("dropped %zu duplicate point%s", out->dropped, out->dropped == 1 ? "" : "s");
     return CLI_OK;
 nomem:
     cli_error("out of memory");
     return CLI_INTERNAL;
+}
+
+void cli_pieces_note(const cli_opts *o, const cli_pieces *p)
+{
+    if (o->quiet)
+        return;
+    size_t corners = 0;
+    for (size_t i = 0; i < p->count; i++)
+        corners += p->p[i].piece.corner;
+    cli_error("%zu piece%s (%zu corner%s); %zu row%s in no piece", p->count,
+              p->count == 1 ? "" : "s", corners, corners == 1 ? "" : "s", p->skipped,
+              p->skipped == 1 ? "" : "s");
+    if (o->drop_duplicates)
+        cli_error("dropped %zu duplicate point%s", p->dropped, p->dropped == 1 ? "" : "s");
 }
 
 void cli_pieces_table_row(const cli_pieces *p, const cli_data *dt, size_t k, double *vals)

@@ -48,10 +48,14 @@ typedef struct cli_pieces {
 
 /* Cuts and fits the loaded data of o into *out (freed with
  * cli_pieces_free, also on failure). On failure the diagnostic is printed
- * and the exit status returned. Unless o->quiet, a note on stderr counts
- * the pieces and the rows in no piece. */
+ * and the exit status returned. */
 int cli_fit_pieces(const cli_opts *o, cli_data *dt, cli_pieces *out, cli_progress *prog);
 void cli_pieces_free(cli_pieces *p);
+
+/* Unless o->quiet, the note on stderr that counts the pieces, the corners
+ * and the rows in no piece (and the dropped duplicates): after the output
+ * is complete, so a failure is one line. */
+void cli_pieces_note(const cli_opts *o, const cli_pieces *p);
 
 /* Table row k of p as the fit command writes it (1 + (K + 1) dim + 1
  * values: u or x, D^0..D^K, piece); a row in no piece is NaN but its

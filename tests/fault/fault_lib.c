@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * The library's entry points on small data, for the allocation-failure
- * loop of test_fault_alloc: `fault_lib fit|curve|stream ENGINE` exits 0 on
+ * loop of test_fault_alloc: `fault_lib fit|curve|stream|pieces ENGINE` exits 0 on
  * success, 10 when the library returned L1S_ERR_NOMEM (or L1S_ERR_THREAD:
  * a thread could not be made, which a failed allocation in pthread_create
  * gives), 3 for any other status; everything is freed on every path, so
@@ -69,6 +69,30 @@ int main(int argc, char **argv)
     } else if (strcmp(argv[1], "stream") == 0) {
         l1s_stream *s = NULL;
         st = l1s_stream_create(&s, D, &o, ignore, NULL);
+        for (int i = 0; i < N && st == L1S_OK; i += 50)
+            st = l1s_stream_push(s, 50, p + i * D);
+        if (st == L1S_OK)
+            st = l1s_stream_finish(s);
+        l1s_stream_free(s);
+    } else if (strcmp(argv[1], "pieces") == 0) {
+        /* Cut at the steps of z (corners), closed: the seam's piece is
+         * gathered; then a stream with a NaN row cut at corners and gaps. */
+        static l1s_piece pc[N];
+        size_t count = 0;
+        o.corner_angle = 0.5;
+        o.closed = 1;
+        st = l1s_split_pieces(N, D, p, &o, N, pc, &count, NULL, NULL);
+        double u0 = 0;
+        for (size_t k = 0; k < count && st == L1S_OK; k++) {
+            st = l1s_fit_piece(N, D, p, &pc[k], pc[k].corner ? u0 : 0, &o, u, deriv, NULL);
+            u0 = u[pc[k].count - 1];
+        }
+        o.closed = 0;
+        o.gaps = L1S_GAPS_NAN;
+        p[100 * D + 1] = NAN;
+        l1s_stream *s = NULL;
+        if (st == L1S_OK)
+            st = l1s_stream_create(&s, D, &o, ignore, NULL);
         for (int i = 0; i < N && st == L1S_OK; i += 50)
             st = l1s_stream_push(s, 50, p + i * D);
         if (st == L1S_OK)
