@@ -112,6 +112,22 @@ static void test_gaps_nan(void **state)
     assert_int_equal(r.status, 0);
     assert_string_equal(r.err, "l1spline: 3 pieces (0 corners); 4 rows in no piece\n");
     tc_free(&r);
+    /* Repeats dropped in pieces and in no piece: stream and batch agree,
+     * bytes and notes (2 dropped: one in a piece, one of the lone point). */
+    const char *dd = tc_write_text("dd.csv", "0,0\n1,0\n1,0\nnan,nan\n5,5\n5,5\nnan,nan\n"
+                                             "7,0\n8,0\n8,1\n");
+    tc_result b, s;
+    TC_RUN(&b, "fit", "--drop-duplicates", "--gaps", "nan", "--corners", "30", dd);
+    TC_RUN_IN(&s, dd, "fit", "--stream", "--drop-duplicates", "--gaps", "nan", "--corners", "30",
+              "-");
+    assert_int_equal(b.status, 0);
+    assert_int_equal(s.status, 0);
+    assert_string_equal(b.out, s.out);
+    assert_string_equal(b.err, s.err);
+    assert_string_equal(b.err, "l1spline: 3 pieces (1 corner); 3 rows in no piece\n"
+                               "l1spline: dropped 2 duplicate points\n");
+    tc_free(&b);
+    tc_free(&s);
     /* Without --gaps a NaN is an error at its line. */
     TC_RUN(&r, "fit", in);
     assert_int_equal(r.status, 2);

@@ -119,6 +119,8 @@ static int layout(const cli_opts *o, const cli_data *dt, cli_pieces *p)
                 prev = (start + N - 1) % N;
             if (shown_loose(dt, r, prev))
                 p->row[k++] = (cli_piece_row){-1, r};
+            else
+                p->dropped++; /* a repeat of a point in no piece */
         }
         if (i == p->count)
             break;
