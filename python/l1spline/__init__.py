@@ -47,12 +47,14 @@ from ._api import (  # noqa: E402  (after the version check, on purpose)
     MAX_ORDER,
     L1Curve,
     L1Spline,
+    Piece,
     Roots,
     Stream,
     StreamPoints,
     default_threads,
     fit_curve,
     fit_functional,
+    fit_pieces,
     stream,
 )
 
@@ -61,11 +63,13 @@ __all__ = [
     "MAX_ORDER",
     "L1Curve",
     "L1Spline",
+    "Piece",
     "Roots",
     "Stream",
     "StreamPoints",
     "default_threads",
     "fit_curve",
     "fit_functional",
+    "fit_pieces",
     "stream",
 ]

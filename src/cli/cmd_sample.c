@@ -22,6 +22,7 @@
 #include "help.h"
 #include "opts.h"
 #include "out.h"
+#include "pieces.h"
 #include "progress.h"
 #include "writer.h"
 
@@ -66,6 +67,7 @@ typedef struct sample_rows {
     const double *t, *out, *kappa, *len;
     size_t dim;
     int derivs;
+    double piece; /* pieces: the last column; else -1 (no column) */
 } sample_rows;
 
 static void sample_row(const void *ctx, size_t r, double *vals)
@@ -77,7 +79,9 @@ static void sample_row(const void *ctx, size_t r, double *vals)
     if (s->kappa)
         vals[1 + w++] = s->kappa[r];
     if (s->len)
-        vals[1 + w] = s->len[r];
+        vals[1 + w++] = s->len[r];
+    if (s->piece >= 0)
+        vals[1 + w] = s->piece;
 }
 
 /* Curvature of the graph x -> (x, y(x)) of functional data, from y' and
@@ -112,6 +116,8 @@ typedef struct sampler {
     int threads;
     cli_progress *prog;
     size_t chunk; /* samples per chunk */
+    double piece; /* pieces (sample_pieces): the current one; else -1 */
+    int begun;    /* pieces: the table's header is written */
 } sampler;
 
 /* names (n of them) and the arc length column after them; NULL (names
@@ -136,9 +142,16 @@ static char **with_arclength(char **names, size_t *n)
 static int begin(sampler *s, size_t count)
 {
     size_t n;
+    if (s->begun)
+        return CLI_OK; /* pieces: one table, begun by the first */
     char **names = cli_output_names(s->dt, s->o->derivs, s->o->curvature, &n);
     if (names && s->o->by == L1S_BY_ARCLENGTH)
         names = with_arclength(names, &n);
+    if (names && s->piece >= 0) {
+        names = cli_pieces_names(names, &n);
+        count = SIZE_MAX; /* the pieces' rows: known at the end */
+        s->begun = 1;
+    }
     if (!names) {
         cli_error("out of memory");
         return CLI_INTERNAL;
@@ -177,7 +190,7 @@ static int emit(sampler *s, size_t count)
             memmove(s->out + k * want, s->out + k * have, want * sizeof(double));
     const double *kappa = o->curvature ? s->kappa : NULL;
     const double *len = o->by == L1S_BY_ARCLENGTH ? s->len : NULL;
-    sample_rows r = {s->t, s->out, kappa, len, dim, o->derivs};
+    sample_rows r = {s->t, s->out, kappa, len, dim, o->derivs, s->piece};
     return cli_writer_rows(&s->w, count, sample_row, &r);
 }
 
@@ -409,16 +422,60 @@ static int check_derivs(const cli_opts *o, const cli_data *dt)
     return CLI_INPUT;
 }
 
+static int sample_one(sampler *s, l1s_curve *curve);
+
+/* --corners, --gaps: every piece sampled as a curve of its own (--count M:
+ * M samples a piece; --step: from each piece's start), one table with a
+ * last column "piece". */
+static int sample_pieces(sampler *s)
+{
+    const cli_opts *o = s->o;
+    if (o->mode == CLI_SAMPLE_AT) {
+        cli_error("sample: --at with --corners or --gaps: parameters are per piece; use --count "
+                  "or --step");
+        return CLI_INPUT;
+    }
+    cli_pieces p;
+    int rc = cli_fit_pieces(o, (cli_data *)s->dt, &p, s->prog);
+    for (size_t k = 0; rc == CLI_OK && k < p.count; k++) {
+        l1s_curve *curve = NULL;
+        s->piece = (double)k;
+        if ((rc = cli_piece_curve(o, &p, s->dt, k, &curve)) == CLI_OK)
+            rc = sample_one(s, curve); /* frees the curve */
+    }
+    if (rc == CLI_OK)
+        rc = cli_writer_end(&s->w);
+    cli_progress_end(s->prog);
+    if (rc == CLI_OK)
+        cli_pieces_note(o, &p);
+    cli_pieces_free(&p);
+    return rc;
+}
+
 /* Fits the loaded data and writes the samples. */
 static int sample_curve(sampler *s)
 {
     const cli_opts *o = s->o;
     l1s_report rep;
     l1s_curve *curve = NULL;
-    arclen a = {0};
+    if (cli_cuts(o))
+        return sample_pieces(s);
     int rc = cli_fit_curve(o, (cli_data *)s->dt, &curve, &rep, s->prog);
     if (rc != CLI_OK)
         return rc;
+    if ((rc = sample_one(s, curve)) == CLI_OK)
+        rc = cli_writer_end(&s->w);
+    cli_progress_end(s->prog);
+    return rc;
+}
+
+/* Writes the samples of one curve (and frees it); the table's end is the
+ * caller's. */
+static int sample_one(sampler *s, l1s_curve *curve)
+{
+    const cli_opts *o = s->o;
+    arclen a = {0};
+    int rc;
     s->curve = curve;
     (void)l1s_curve_set_extrapolate(curve, o->extrapolate);
     if (o->curvature && o->functional && s->nd < 2)
@@ -432,9 +489,6 @@ static int sample_curve(sampler *s)
     rc = o->mode == CLI_SAMPLE_COUNT  ? run_count(s, &a)
          : o->mode == CLI_SAMPLE_STEP ? run_step(s, &a)
                                       : run_at(s, &a);
-    if (rc == CLI_OK)
-        rc = cli_writer_end(&s->w);
-    cli_progress_end(s->prog);
 end:
     arclen_free(&a);
     free(s->t);
@@ -474,7 +528,8 @@ int cli_cmd_sample(int argc, char **argv)
                      .fmt = fmt,
                      .dt = &dt,
                      .threads = cli_threads(&o),
-                     .prog = prog};
+                     .prog = prog,
+                     .piece = -1};
         /* Before the fit: a --count that cannot fit where it goes. */
         if (o.mode != CLI_SAMPLE_COUNT ||
             (rc = check_output_room(&s, o.count, "--count")) == CLI_OK)

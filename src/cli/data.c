@@ -253,6 +253,11 @@ fail:
 int cli_fit_curve(const cli_opts *o, cli_data *dt, l1s_curve **curve, l1s_report *rep,
                   cli_progress *prog)
 {
+    if (cli_cuts(o)) { /* fit, sample and plot take the pieces' path (pieces.h) */
+        cli_error("%s: --corners and --gaps are for fit, sample and plot; %s fits one curve",
+                  o->command, o->command);
+        return CLI_INPUT;
+    }
     if (dt->fitted && o->from_fit >= 0) {
         *rep = (l1s_report){0, 0, dt->n, 0};
         return cli_fitfile_curve(o, dt, curve, prog);

@@ -55,6 +55,13 @@ void cli_help_main(void)
     "  --param P          parametric steps: chordal (default; the distance between\n"              \
     "                     points), centripetal (its square root) or uniform (1)\n"                 \
     "  --drop-duplicates  parametric: drop repeated consecutive points (note on stderr)\n"         \
+    "  --corners ANGLE    parametric: cut the curve at points turning by more than\n"              \
+    "                     ANGLE degrees (0 to 180; 0: off); the pieces share the\n"                \
+    "                     corner point (G0 there, C^K elsewhere), u continues\n"                   \
+    "  --gaps nan|DIST    cut at rows holding a NaN (nan), and with DIST also where\n"             \
+    "                     consecutive points (functional: x) are more than DIST\n"                 \
+    "                     apart; every piece is fitted on its own, pieces of one\n"                \
+    "                     point are skipped (a note on stderr counts them)\n"                      \
     "  --threads N        worker threads (default: physical cores or OMP_NUM_THREADS)\n"           \
     "  --engine E         auto, serial, batch or pipeline (same results, to the bit)\n"            \
     "  --pin              pipeline engine: pin its workers to distinct cores\n"                    \
@@ -80,6 +87,11 @@ void cli_help_fit(void)
           "final (2K points later), in bounded memory, with the batch fit's bits.\n"
           "Files, --functional, --closed and the global methods are fitted in batch.\n"
           "\n"
+          "Pieces (--corners, --gaps): one row per input row and a last column 'piece'\n"
+          "(0, 1, ...): a corner row twice (the end of one piece, the start of the\n"
+          "next), a row in no piece (a NaN row, a piece of one point) as NaN with piece\n"
+          "-1, after a gap u starts again at 0. Streams cut the same pieces.\n"
+          "\n"
           "Options:\n" FIT_OPTIONS
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
@@ -89,6 +101,7 @@ void cli_help_fit(void)
           "Examples:\n"
           "  l1spline fit --functional --order 2 data.csv > derivs.csv\n"
           "  l1spline fit --order 2 -o derivs.npy scan.npy\n"
+          "  l1spline fit --order 2 --corners 30 --gaps nan part.csv > pieces.csv\n"
           "  generate | l1spline fit --dim 3 - | consume        (raw float64 in, CSV out)\n",
           stdout);
 }
@@ -133,7 +146,11 @@ void cli_help_sample(void)
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
           /* the saved fit */
-          FROM_FIT_OPTIONS "\n",
+          FROM_FIT_OPTIONS "\n"
+          "With --corners or --gaps every piece is sampled as a curve of its own\n"
+          "(--count: M samples a piece; --step: from each piece's start; no --at),\n"
+          "in one table with a last column 'piece'.\n"
+          "\n",
           stdout);
     fputs("Fit options:\n" FIT_OPTIONS "\n"
           "Examples:\n"
@@ -175,9 +192,11 @@ void cli_help_plot(void)
           stdout);
     fputs(FROM_FIT_OPTIONS
           "Functional data draw the first value column against x; curves in the plane\n"
-          "and in space are drawn with equal scales on both axes.\n"
-          "\n"
-          "Fit options:\n" FIT_OPTIONS "\n"
+          "and in space are drawn with equal scales on both axes. With --corners or\n"
+          "--gaps the pieces are drawn (without --curvature and --compare).\n"
+          "\n",
+          stdout);
+    fputs("Fit options:\n" FIT_OPTIONS "\n"
           "Example:\n"
           "  l1spline plot --order 2 --curvature --compare cubic -o outline.svg outline.csv\n",
           stdout);
@@ -192,10 +211,12 @@ void cli_help_demo(void)
           "points along the outline of a stepped plate: straight edges, circular arcs,\n"
           "a notch, a chamfer, steps and sharp corners), fits it with the local L1\n"
           "spline (default order 2: C^2 quintic), samples it, and writes into DIR\n"
-          "(default ./l1spline-demo, created): fit.npy, samples.npy, overview.svg and\n"
-          "corner.svg (a corner, beside the natural cubic spline). Prints the time and\n"
+          "(default ./l1spline-demo, created): fit.npy, samples.npy, overview.svg,\n"
+          "corner.svg (a corner, beside the natural cubic spline) and corners.svg (the\n"
+          "same corner uncut and cut by fit --corners 30). Prints the time and\n"
           "throughput of every stage and shape checks measured on both splines: how\n"
-          "many straight runs stay straight, and the largest deviation at corners.\n"
+          "many straight runs stay straight, and the largest deviation at corners,\n"
+          "also with the fit cut at its corners.\n"
           "\n"
           "Options:\n"
           "  -o, --out DIR      the output directory (default l1spline-demo)\n"
@@ -250,8 +271,9 @@ void cli_help_export(void)
           "  --export-format F  dxf, svg, json or npy (default: by OUT's extension)\n"
           "  --svg-tolerance T  order >= 2: the SVG cubics' distance to the curve\n"
           "                     (default 1e-6 of the control points' bounding box)\n"
-          "\n" FROM_FIT_OPTIONS "\n"
-          "Fit options:\n" FIT_OPTIONS "\n"
+          "\n" FROM_FIT_OPTIONS "\n",
+          stdout);
+    fputs("Fit options:\n" FIT_OPTIONS "\n"
           "Example:\n"
           "  l1spline export --order 2 -o part.dxf scan.csv\n",
           stdout);
@@ -274,8 +296,9 @@ void cli_help_cut(void)
           "  --value V          the plane's value\n"
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
           "  --output-format F  csv, npy or raw (default: by OUT's extension, else CSV)\n"
-          "\n" FROM_FIT_OPTIONS "\n"
-          "Fit options:\n" FIT_OPTIONS "\n"
+          "\n" FROM_FIT_OPTIONS "\n",
+          stdout);
+    fputs("Fit options:\n" FIT_OPTIONS "\n"
           "Example:\n"
           "  l1spline cut --order 2 --coord z --value 0.5 scan.csv\n",
           stdout);
@@ -295,8 +318,9 @@ void cli_help_measure(void)
           "Options:\n"
           "  --from T0, --to T1 the interval (inside the domain of an open curve)\n"
           "  -o, --output OUT   write OUT atomically (default: standard output)\n"
-          "\n" FROM_FIT_OPTIONS "\n"
-          "Fit options:\n" FIT_OPTIONS "\n"
+          "\n" FROM_FIT_OPTIONS "\n",
+          stdout);
+    fputs("Fit options:\n" FIT_OPTIONS "\n"
           "Example:\n"
           "  l1spline measure --closed --order 2 outline.csv\n",
           stdout);
