@@ -238,6 +238,30 @@ static void test_usage_errors(void **state)
                   z);
     assert_false(tc_exists(tc_path("z.out.csv"))); /* no half-written output */
     tc_free(&r);
+    /* export, cut and measure fit one curve: the options are refused, not
+     * ignored; a saved fit is one curve too. */
+    TC_RUN(&r, "export", "--corners", "30", "-o", tc_path("u.json"), in);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r,
+                  "export: --corners and --gaps are for fit, sample and plot; export fits one "
+                  "curve%s",
+                  "");
+    assert_false(tc_exists(tc_path("u.json")));
+    tc_free(&r);
+    TC_RUN(&r, "measure", "--gaps", "nan", in);
+    assert_int_equal(r.status, 2);
+    tc_free(&r);
+    const char *f = tc_path("u.fit.csv");
+    TC_RUN(&r, "fit", "-o", f, in);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--count", "5", "--corners", "30", f);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r,
+                  "sample: --corners and --gaps cut the points when fitting; a saved fit is "
+                  "one curve%s",
+                  "");
+    tc_free(&r);
 }
 
 /* sample: every piece a curve of its own, its samples those of its rows
