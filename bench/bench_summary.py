@@ -20,6 +20,13 @@ import sys
 
 UNIT = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
+# The original arc-length sampling (de Casteljau, adaptive Gauss-Legendre, no
+# length table; the library before 2026-12-16): microseconds a sample, 1e6
+# samples on the benchmark's 1e6-knot d = 3, K = 2 curve, measured side by
+# side with the current code on the 2-core development VM (see README
+# "Performance"). The arc-length target is 20 x faster than this.
+ORIG_SAMPLE_US = 9.0
+
 
 def parse_key(run_name):
     """'fit_curve/d:3/K:2/open/.../n:1000000/repeats:3/real_time' ->
@@ -417,7 +424,7 @@ class Checks:
         print(self.lines[-1])
 
 
-def run_checks(R, mem, checks, out, scaling=()):
+def run_checks(R, mem, checks, out, scaling=(), cli=(), orig_sample_us=ORIG_SAMPLE_US):
     print("\n== Checks")
     for ok, text in scaling:
         checks.add(ok, text)
@@ -480,6 +487,32 @@ def run_checks(R, mem, checks, out, scaling=()):
                        "%.3f x input + output (<= 1.10)%s"
                    % (m["kind"], m["n"], m["d"], m["K"], m["threads"], m["ratio"],
                       "" if m["status"] == 0 else " [" + m["status_message"] + "]"))
+    # The spline object: building it from the fit's output against the fit.
+    fit = R.seconds("curve_build/fit", n=1000000, d=3, K=2)
+    build = R.seconds("curve_build/from_derivs", n=1000000, d=3, K=2)
+    q = build / fit if fit and build else None
+    checks.add(None if q is None else q <= 0.5,
+               "target: curve build (l1s_curve_from_derivs) n = 1e6, d = 3, K = 2: %s x the fit "
+               "(<= 0.5)" % ("-" if q is None else "%.2f" % q))
+    # Sampling by arc length, 1e6 samples on 1e6 knots (length table
+    # included), against the original algorithm's cost a sample.
+    samp = R.seconds("curve_object/sample", n=1000000, d=3, K=2, samples=1000000)
+    per = samp / 1e6 if samp else None
+    sp = orig_sample_us * 1e-6 / per if per else None
+    checks.add(None if sp is None else sp >= 20.0,
+               "target: arc-length sampling, 1e6 samples on 1e6 knots: %s a sample, %s x faster "
+               "than the original's %g us (>= 20)"
+               % (fmt_time(per), "-" if sp is None else "%.1f" % sp, orig_sample_us))
+    # The command-line program, whole process (bench/bench_cli.py).
+    cl = [c for c in cli if c.get("kind") == "cli_fit"]
+    if not cl:
+        checks.add(None, "target: CLI fit --order 2, 1e6 x 3 npy, whole process, 2-thread "
+                         "speed-up >= 1.6")
+    for c in cl:
+        checks.add(c["speedup"] >= 1.6,
+                   "target: CLI fit --order 2, %g x %d npy, whole process: %s with 1 thread, %s "
+                   "with 2, speed-up %.2f (>= 1.6)" % (c["n"], c["d"], fmt_time(c["t1"]),
+                                                       fmt_time(c["t2"]), c["speedup"]))
     out.md.append("\n#### Checks\n")
     out.md.append("```")
     out.md.extend(checks.lines)
@@ -492,6 +525,9 @@ def main():
     ap.add_argument("--mem", help="JSON lines of l1s_bench --l1s_mem runs")
     ap.add_argument("--markdown", help="also write the tables as markdown here")
     ap.add_argument("--partial", action="store_true")
+    ap.add_argument("--cli", help="JSON lines of bench/bench_cli.py")
+    ap.add_argument("--orig-sample-us", type=float, default=ORIG_SAMPLE_US,
+                    help="the original arc-length sampling's cost a sample (default %(default)g)")
     a = ap.parse_args()
     R = Results(a.json)
     mem = []
@@ -523,8 +559,12 @@ def main():
     eval_section(R, out)
     tune_section(R, out)
     mem_section(mem, out)
+    cli = []
+    if a.cli:
+        with open(a.cli) as f:
+            cli = [json.loads(l) for l in f if l.strip().startswith("{")]
     checks = Checks(a.partial)
-    run_checks(R, mem, checks, out, scaling)
+    run_checks(R, mem, checks, out, scaling, cli, a.orig_sample_us)
     print("\nbench: %d PASS, %d FAIL, %d SKIP" % (checks.passed, checks.failed, checks.skipped))
     if a.markdown:
         with open(a.markdown, "w") as f:

@@ -32,12 +32,12 @@ dir=build-bench
 if [ "$build" -eq 1 ]; then
   scripts/setup.sh
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DL1S_BUILD_TESTS=OFF -DL1S_BUILD_BENCH=ON >/dev/null
-  cmake --build "$dir" -j "$(nproc 2>/dev/null || echo 2)" --target l1s_bench
+  cmake --build "$dir" -j "$(nproc 2>/dev/null || echo 2)" --target l1s_bench l1spline
 fi
 bin="$dir/bench/l1s_bench"
 [ -x "$bin" ] || { echo "bench.sh: $bin was not built (Google Benchmark or GSL missing?)" >&2; exit 1; }
 
-json="$dir/bench.json" mem="$dir/bench-mem.jsonl" md="$dir/bench-summary.md"
+json="$dir/bench.json" mem="$dir/bench-mem.jsonl" cli="$dir/bench-cli.jsonl" md="$dir/bench-summary.md"
 args=(--benchmark_out="$json" --benchmark_out_format=json)
 if [ "$quick" -eq 1 ]; then
   args+=(--l1s_quick --benchmark_min_time=0.01)
@@ -57,13 +57,23 @@ if [ -z "$filter" ] || [[ "mem" =~ $filter ]]; then
   done
 fi
 
+# The command-line program, whole process: fit --order 2 of a 1e6 x 3 .npy
+# with 1 and 2 threads (bench/bench_cli.py; --filter=cli selects it alone).
+: >"$cli"
+if [ -z "$filter" ] || [[ "cli" =~ $filter ]]; then
+  echo "=== CLI fit, whole process"
+  reps=3
+  [ "$quick" -eq 1 ] && reps=1
+  python3 bench/bench_cli.py "$dir/l1spline" "$dir" --reps "$reps" | tee -a "$cli" || true
+fi
+
 echo "=== l1s_bench ${args[*]} ${extra[*]}"
 start=$(date +%s)
 "$bin" "${args[@]}" "${extra[@]}"
 echo "=== suite took $(( $(date +%s) - start )) s; JSON: $json"
 
 rc=0
-python3 bench/bench_summary.py "$json" --mem "$mem" --markdown "$md" "${partial[@]}" || rc=$?
+python3 bench/bench_summary.py "$json" --mem "$mem" --cli "$cli" --markdown "$md" "${partial[@]}" || rc=$?
 echo "markdown tables: $md"
 if [ "$rc" -eq 3 ] && [ "$strict" -eq 0 ]; then rc=0; fi
 exit "$rc"
