@@ -106,6 +106,29 @@ static inline vd load(const double *p)
     return v;
 }
 
+/* The first `lanes` lanes from p, the others `fill`: one vector load for a
+ * full vector (a variable-length copy becomes a slow string move). */
+static inline vd load_lanes(const double *p, size_t lanes, double fill)
+{
+    if (lanes == WB_LANES)
+        return load(p);
+    vd v = splat(fill);
+    for (size_t k = 0; k < lanes; k++)
+        v[k] = p[k];
+    return v;
+}
+
+/* Stores the first `lanes` lanes of v to p. */
+static inline void store_lanes(double *p, vd v, size_t lanes)
+{
+    if (lanes == WB_LANES) {
+        memcpy(p, &v, sizeof v);
+        return;
+    }
+    for (size_t k = 0; k < lanes; k++)
+        p[k] = v[k];
+}
+
 /* One side's phi' (src/window.c, side_phi) in every lane: breakpoints p0..p4
  * in order (a zero delta: five copies of h), and the per-lane constants of
  * the regime tables POS / NEG / ZERO. */
@@ -376,12 +399,8 @@ static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t 
         vd v[5][DMAX], q[5][DMAX], wv[4][DMAX], e[4][DMAX];
         size_t lanes = nw - w0 < WB_LANES ? nw - w0 : WB_LANES;
         for (int j = 0; j < 5; j++)
-            for (size_t c = 0; c < d; c++) {
-                vd t = splat(0.0);
-                for (size_t k = 0; k < lanes; k++)
-                    t[k] = X[c * ld + w0 + k + (size_t)j];
-                v[j][c] = t;
-            }
+            for (size_t c = 0; c < d; c++)
+                v[j][c] = load_lanes(X + c * ld + w0 + (size_t)j, lanes, 0.0);
         vd vmax = splat(0.0), big = splat(0.0);
         wb_mask finite = eq(vmax, vmax); /* all true */
         for (int j = 0; j < 5; j++)
@@ -431,20 +450,15 @@ static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t 
             k = sel(take, k + 1.0, k);
         }
         vd duv[4];
-        for (int j = 0; j < 4; j++) {
-            vd t = splat(1.0);
-            for (size_t l = 0; l < lanes; l++)
-                t[l] = du[w0 + l + (size_t)j];
-            duv[j] = t;
-        }
+        for (int j = 0; j < 4; j++)
+            duv[j] = load_lanes(du + w0 + (size_t)j, lanes, 1.0);
         for (size_t f = 0; f < 4; f++) {
             vd z[5];
             for (int j = 0; j < 5; j++)
                 z[j] = f < kmax ? dot_lanes(q[j], e[f], d) : splat(0.0);
             for (int j = 0; j < 4; j++) {
                 vd hj = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
-                for (size_t l = 0; l < lanes; l++)
-                    hs[(f * 4 + (size_t)j) * stride + w0 + l] = hj[l];
+                store_lanes(hs + (f * 4 + (size_t)j) * stride + w0, hj, lanes);
             }
         }
         wb_mask ok = mand(finite, plain);
