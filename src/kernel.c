@@ -376,13 +376,19 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
         }
         for (int f = 0; f < maxnb; f++)
             l1s_window_b3_batch(nw, hs[f][0], hs[f][1], hs[f][2], hs[f][3], res[f]);
+        /* The same sums as solve_points (0, then + b_f e_f in the order of
+         * f), in a register: accumulating in the output row made each term
+         * wait for the store of the previous one. */
         for (size_t w = 0; w < nw; w++) {
             double *o = out + (i0 + w) * d;
             const double *Ew = E + w * 4 * d;
-            memset(o, 0, d * sizeof(double));
-            for (int f = 0; f < nbw[w]; f++)
-                for (size_t c = 0; c < d; c++)
-                    o[c] += res[f][w] * Ew[(size_t)f * d + c];
+            int nb = nbw[w];
+            for (size_t c = 0; c < d; c++) {
+                double acc = 0.0;
+                for (int f = 0; f < nb; f++)
+                    acc += res[f][w] * Ew[(size_t)f * d + c];
+                o[c] = acc;
+            }
         }
     }
 }
