@@ -56,6 +56,19 @@ static inline wb_mask mandn(wb_mask a, wb_mask b)
 {
     return _kandn_mask8(a, b);
 }
+static inline int mask_any(wb_mask m)
+{
+    return m != 0;
+}
+/* m && a < b, m && a <= b: one masked compare. */
+static inline wb_mask mlt(wb_mask m, wb_vd a, wb_vd b)
+{
+    return _mm512_mask_cmp_pd_mask(m, (__m512d)a, (__m512d)b, _CMP_LT_OQ);
+}
+static inline wb_mask mle(wb_mask m, wb_vd a, wb_vd b)
+{
+    return _mm512_mask_cmp_pd_mask(m, (__m512d)a, (__m512d)b, _CMP_LE_OQ);
+}
 
 #include "window_batch_impl.h"
 

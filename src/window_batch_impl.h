@@ -48,7 +48,8 @@ static inline vd splat(double c)
 
 #ifndef WB_NATIVE_MASKS
 /* Masks as vectors of all-ones / all-zero lanes. An includer with mask
- * registers (AVX-512) defines wb_mask, lt, le, eq, sel and mask_lane. */
+ * registers (AVX-512) defines wb_mask, lt, le, eq, sel, mask_lane, mand,
+ * mor, mandn, mask_any, mlt and mle. */
 typedef vm wb_mask;
 static inline vm lt(vd a, vd b)
 {
@@ -78,6 +79,22 @@ static inline vm mandn(vm a, vm b)
 {
     return ~a & b;
 } /* !a && b */
+static inline int mask_any(vm m)
+{
+    long long any = 0;
+    for (int k = 0; k < WB_LANES; k++)
+        any |= m[k];
+    return any != 0;
+}
+/* m && a < b, m && a <= b. */
+static inline vm mlt(vm m, vd a, vd b)
+{
+    return m & (vm)(a < b);
+}
+static inline vm mle(vm m, vd a, vd b)
+{
+    return m & (vm)(a <= b);
+}
 #if defined(__AVX__) && WB_LANES == 4
 /* m ? a : b, lane-wise (one blend instruction). */
 static inline vd sel(vm m, vd a, vd b)
@@ -192,9 +209,21 @@ static inline void side_own(const vside *s, int j, vd *fp, vd *fm)
     *fm = dn;
 }
 
-/* The end constants at every breakpoint of side s, once per window. */
-static inline void side_ends(vside *s)
+/* The end constants at every breakpoint of side s, once per window. With
+ * distinct breakpoints (distinct = 1) they are the regime table's: phi'
+ * just right of p[j] is the lo of regime j + 1, just left the hi of regime
+ * j, which is what side_own finds when no other breakpoint equals p[j]. */
+static inline __attribute__((always_inline)) void side_ends(vside *s, int distinct)
 {
+    if (distinct) {
+        const vd lo[6] = {splat(0.0), s->c1, s->lo2, splat(0.0), s->c4, s->lo5};
+        const vd hi[5] = {s->hi0, s->c1, splat(0.0), s->hi3, s->c4};
+        for (int j = 0; j < 5; j++) {
+            s->own_up[j] = lo[j + 1];
+            s->own_dn[j] = hi[j];
+        }
+        return;
+    }
 #pragma GCC unroll 8
     for (int j = 0; j < 5; j++)
         side_own(s, j, &s->own_up[j], &s->own_dn[j]);
@@ -202,8 +231,11 @@ static inline void side_ends(vside *s)
 
 /* phi' of side s just right (*fp) and just left (*fm) of x, for any x:
  * the regime's value, or, where x is one of the side's breakpoints, the
- * exact end constants own_up / own_dn computed once per side (side_own). */
-static inline void side_at(const vside *s, vd x, vd *fp, vd *fm)
+ * exact end constants own_up / own_dn computed once per side (side_own).
+ * distinct = 1: the caller knows x equals none of the side's breakpoints in
+ * any lane (both are then the regime's value). */
+static inline __attribute__((always_inline)) void side_at(const vside *s, vd x, vd *fp, vd *fm,
+                                                          int distinct)
 {
     vd r = vrational(s, x);
     vd negr = -r;
@@ -216,6 +248,10 @@ static inline void side_at(const vside *s, vd x, vd *fp, vd *fm)
     v = sel(lt(x, s->p[1]), s->c1, v);
     v = sel(lt(x, s->p[0]), negr, v);
     vd up = v, dn = v;
+    if (distinct) {
+        *fp = *fm = v;
+        return;
+    }
 #pragma GCC unroll 8
     for (int k = 0; k < 5; k++) {
         wb_mask e = eq(x, s->p[k]); /* equal breakpoints have equal end values */
@@ -228,12 +264,13 @@ static inline void side_at(const vside *s, vd x, vd *fp, vd *fm)
 
 /* The regime of side s on the piece ending at x (from_left) or starting at
  * x: its sign (0 for a constant regime) and constant, as piece_root needs. */
-static inline void side_regime(const vside *s, vd x, wb_mask from_left, vd *sg, vd *c)
+static inline void side_regime(const vside *s, vd x, wb_mask from_left, wb_mask from_right, vd *sg,
+                               vd *c)
 {
     wb_mask q[5];
 #pragma GCC unroll 8
     for (int k = 0; k < 5; k++)
-        q[k] = mor(mand(from_left, le(x, s->p[k])), mandn(from_left, lt(x, s->p[k])));
+        q[k] = mor(mle(from_left, x, s->p[k]), mlt(from_right, x, s->p[k]));
     vd one = splat(1.0), zero = splat(0.0);
     vd g = one, k = splat(WB_FIVE3);
     g = sel(q[4], zero, g);
@@ -263,65 +300,82 @@ static inline wb_mask plain_lanes(vd h1, vd h2, vd h3, vd h4)
     return mand(fin, mor(le(splat(0x1p-500), mx), eq(mx, splat(0.0))));
 }
 
-static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
+/* Any lane where two of the ten breakpoints, or m and a breakpoint, are
+ * equal: only there do the exact end constants at a breakpoint differ from
+ * the regime values (side_ends, side_at). */
+static inline wb_mask any_equal(const vside *a, const vside *b, vd m)
 {
-    vside a, b;
-    vside_init(&a, h2, h1 - h2);
-    vside_init(&b, h3, h4 - h3);
-    side_ends(&a);
-    side_ends(&b);
-    vd m = 0.5 * h2 + 0.5 * h3;
+    wb_mask t = mor(eq(a->p[0], a->p[1]), eq(b->p[0], b->p[1]));
+#pragma GCC unroll 8
+    for (int k = 1; k < 4; k++)
+        t = mor(t, mor(eq(a->p[k], a->p[k + 1]), eq(b->p[k], b->p[k + 1])));
+#pragma GCC unroll 8
+    for (int k = 0; k < 5; k++) {
+        t = mor(t, mor(eq(m, a->p[k]), eq(m, b->p[k])));
+#pragma GCC unroll 8
+        for (int j = 0; j < 5; j++)
+            t = mor(t, eq(a->p[j], b->p[k]));
+    }
+    return t;
+}
+
+/* The lanes' middle derivatives from their sides a, b and target m.
+ * distinct = 1 when any_equal found no equal values in any lane. */
+static inline __attribute__((always_inline)) vd solve_sides(vside *a, vside *b, vd m, int distinct)
+{
+    side_ends(a, distinct);
+    side_ends(b, distinct);
     vd ap, am, bp, bm;
-    side_at(&a, m, &ap, &am);
-    side_at(&b, m, &bp, &bm);
+    side_at(a, m, &ap, &am, distinct);
+    side_at(b, m, &bp, &bm, distinct);
     vd fpm = ap + bp, fmm = am + bm;
 
     /* Every breakpoint: F' just left and right, the stops of both walks. */
     vd inf = splat(INFINITY), zero = splat(0.0);
-    vd best_r = inf, best_l = -inf;
-    wb_mask root_r = lt(m, m), root_l = root_r; /* all false */
     vd fp[10], fm[10];
 #pragma GCC unroll 8
     for (int j = 0; j < 5; j++) {
         vd tp, tm;
-        side_at(&b, a.p[j], &tp, &tm);
-        fp[j] = a.own_up[j] + tp;
-        fm[j] = a.own_dn[j] + tm;
-        side_at(&a, b.p[j], &tp, &tm);
-        fp[5 + j] = tp + b.own_up[j];
-        fm[5 + j] = tm + b.own_dn[j];
+        side_at(b, a->p[j], &tp, &tm, distinct);
+        fp[j] = a->own_up[j] + tp;
+        fm[j] = a->own_dn[j] + tm;
+        side_at(a, b->p[j], &tp, &tm, distinct);
+        fp[5 + j] = tp + b->own_up[j];
+        fm[5 + j] = tm + b->own_dn[j];
     }
-    /* Walking right the scalar takes, among equal breakpoints, side b's
+    /* Walking right the scalar stops at the first breakpoint x > m with
+     * F'(x-) > 0 (a zero inside the piece before x) or F'(x+) >= 0 (at x);
+     * F'(x-) <= F'(x+) (exact end constants, or one regime value on both
+     * sides), so the stop is the first x with F'(x+) >= 0, and its F'(x-)
+     * tells which. Among equal breakpoints the scalar takes side b's
      * first, else side a's first; walking left side b's last, else a's
      * last: the order of the updates below reproduces that. */
+    vd best_r = inf, best_l = -inf, fm_r = zero, fp_l = zero;
 #pragma GCC unroll 16
     for (int i = 0; i < 10; i++) {
         int j = i < 5 ? 4 - i : 14 - i; /* a4..a0, b4..b0 */
-        vd x = j < 5 ? a.p[j] : b.p[j - 5];
-        wb_mask rootj = lt(zero, fm[j]);
-        wb_mask stop = mand(lt(m, x), mor(rootj, le(zero, fp[j])));
-        wb_mask upd = mand(stop, le(x, best_r));
+        vd x = j < 5 ? a->p[j] : b->p[j - 5];
+        wb_mask upd = mle(mle(lt(m, x), zero, fp[j]), x, best_r);
         best_r = sel(upd, x, best_r);
-        root_r = mor(mand(upd, rootj), mandn(upd, root_r));
+        fm_r = sel(upd, fm[j], fm_r);
     }
 #pragma GCC unroll 16
     for (int j = 0; j < 10; j++) { /* a0..a4, b0..b4 */
-        vd x = j < 5 ? a.p[j] : b.p[j - 5];
-        wb_mask rootj = lt(fp[j], zero);
-        wb_mask stop = mand(lt(x, m), mor(rootj, le(fm[j], zero)));
-        wb_mask upd = mand(stop, le(best_l, x));
+        vd x = j < 5 ? a->p[j] : b->p[j - 5];
+        wb_mask upd = mle(mle(lt(x, m), fm[j], zero), best_l, x);
         best_l = sel(upd, x, best_l);
-        root_l = mor(mand(upd, rootj), mandn(upd, root_l));
+        fp_l = sel(upd, fp[j], fp_l);
     }
+    wb_mask root_r = lt(zero, fm_r), root_l = lt(fp_l, zero);
     /* The piece before the right stop and after the left stop. */
     vd prev_r = -inf, next_l = inf;
 #pragma GCC unroll 16
     for (int i = 0; i < 10; i++) {
-        vd x = i < 5 ? a.p[4 - i] : b.p[9 - i]; /* a4..a0, b4..b0: last wins */
-        wb_mask upd = mand(lt(x, best_r), le(prev_r, x));
+        vd x = i < 5 ? a->p[4 - i] : b->p[9 - i]; /* a4..a0, b4..b0: last wins */
+        wb_mask upd = mle(lt(x, best_r), prev_r, x);
         prev_r = sel(upd, x, prev_r);
-        x = i < 5 ? a.p[i] : b.p[i - 5]; /* a0..a4, b0..b4: last wins */
-        upd = mand(lt(best_l, x), le(x, next_l));
+        x = i < 5 ? a->p[i] : b->p[i - 5]; /* a0..a4, b0..b4: last wins */
+        upd = mle(lt(best_l, x), x, next_l);
         next_l = sel(upd, x, next_l);
     }
     wb_mask go_r = lt(fpm, splat(0.0));
@@ -333,23 +387,35 @@ static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
 
     /* piece_root of src/window.c on that piece. */
     vd sa, ca, sb, cb;
-    side_regime(&a, stop_x, go_r, &sa, &ca);
-    side_regime(&b, stop_x, go_r, &sb, &cb);
+    wb_mask not_r = mandn(go_r, eq(zero, zero)); /* !go_r */
+    side_regime(a, stop_x, go_r, not_r, &sa, &ca);
+    side_regime(b, stop_x, go_r, not_r, &sb, &cb);
     wb_mask aconst = eq(sa, zero), bconst = eq(sb, zero);
     vd c = sel(aconst, ca, cb);
     vd sr = sel(aconst, sb, sa);
-    vd dr = sel(aconst, b.delta, a.delta);
-    vd y0r = sel(aconst, b.y0, a.y0);
+    vd dr = sel(aconst, b->delta, a->delta);
+    vd y0r = sel(aconst, b->y0, a->y0);
     vd y = sr * vabs(dr) * wb_sqrt(2.0 / (5.0 + 3.0 * sr * c));
     vd x_one = y0r + y;
-    vd da = vabs(a.delta), db = vabs(b.delta);
+    vd da = vabs(a->delta), db = vabs(b->delta);
     vd wa = da / (da + db);
-    vd x_opp = wa * b.y0 + (1.0 - wa) * a.y0;
+    vd x_opp = wa * b->y0 + (1.0 - wa) * a->y0;
     vd x_same = 0.5 * lo + 0.5 * hi;
     vd xr = sel(mor(aconst, bconst), x_one, sel(eq(sa, sb), x_same, x_opp));
     xr = sel(lt(xr, lo), lo, sel(lt(hi, xr), hi, xr));
 
     return sel(go_m, m, sel(is_root, xr, stop_x));
+}
+
+static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
+{
+    vside a, b;
+    vside_init(&a, h2, h1 - h2);
+    vside_init(&b, h3, h4 - h3);
+    vd m = 0.5 * h2 + 0.5 * h3;
+    if (mask_any(any_equal(&a, &b, m)))
+        return solve_sides(&a, &b, m, 0);
+    return solve_sides(&a, &b, m, 1);
 }
 
 void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, const double *h4,

@@ -88,10 +88,12 @@ enum {
     MIX_NEARLINEAR,
     MIX_SCALES,
     MIX_ROOTS,
+    MIX_MIXED, /* each window from one of the above: lanes with and without
+                  equal breakpoints share a vector (the solver's two paths) */
     MIX_COUNT
 };
 static const char *const mix_name[MIX_COUNT] = {"gauss",       "walk",   "integer", "steps",
-                                                "near-linear", "scales", "roots"};
+                                                "near-linear", "scales", "roots",   "mixed"};
 
 static double rsign(oracle_rng *g)
 {
@@ -176,8 +178,11 @@ static void mix_window(oracle_rng *g, int mix, double *h)
             h[i] = oracle_rng_gauss(g) * sc * ((oracle_rng_next(g) & 7) == 0 ? 0.0 : 1.0);
         return;
     }
-    default:
+    case MIX_ROOTS:
         root_window(g, h);
+        return;
+    default:
+        mix_window(g, oracle_rng_int(g, 0, MIX_ROOTS), h);
         return;
     }
     for (int i = 0; i < 4; i++)
