@@ -160,6 +160,15 @@ static void geom_setup(seg_geom *sg, const l1s_curve *cv, size_t seg, double tol
  * that the compiler vectorises it; every lane is computed alone (no
  * reduction across lanes), so the bits do not depend on the grouping.
  */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
+/* Wider vectors where the CPU has them: every lane is computed alone, in
+ * the same order, without contraction (-ffp-contract=off), so each clone
+ * gives the same bits. */
+#define SPEED_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define SPEED_CLONES
+#endif
+SPEED_CLONES
 static void quad_speed(const seg_geom *sg, int count, const double *s, double *v, int low)
 {
     int m = sg->m;
