@@ -319,27 +319,23 @@ static inline wb_mask any_equal(const vside *a, const vside *b, vd m)
     return t;
 }
 
-/* The lanes' middle derivatives from their sides a, b and target m.
- * distinct = 1 when any_equal found no equal values in any lane. */
-static inline __attribute__((always_inline)) vd solve_sides(vside *a, vside *b, vd m, int distinct)
+/* The walks' stops with equal breakpoints possible: F' just right and left
+ * of every breakpoint, then the right walk's stop *best_r (and F' just left
+ * of it, *fm_r) and the left walk's *best_l (F' just right of it, *fp_l). */
+static inline __attribute__((always_inline)) void solve_walks(const vside *a, const vside *b, vd m,
+                                                              vd *best_r_out, vd *fm_r_out,
+                                                              vd *best_l_out, vd *fp_l_out)
 {
-    side_ends(a, distinct);
-    side_ends(b, distinct);
-    vd ap, am, bp, bm;
-    side_at(a, m, &ap, &am, distinct);
-    side_at(b, m, &bp, &bm, distinct);
-    vd fpm = ap + bp, fmm = am + bm;
-
-    /* Every breakpoint: F' just left and right, the stops of both walks. */
-    vd inf = splat(INFINITY), zero = splat(0.0);
+    vd zero = splat(0.0);
+    vd best_r = *best_r_out, best_l = *best_l_out, fm_r = *fm_r_out, fp_l = *fp_l_out;
     vd fp[10], fm[10];
 #pragma GCC unroll 8
     for (int j = 0; j < 5; j++) {
         vd tp, tm;
-        side_at(b, a->p[j], &tp, &tm, distinct);
+        side_at(b, a->p[j], &tp, &tm, 0);
         fp[j] = a->own_up[j] + tp;
         fm[j] = a->own_dn[j] + tm;
-        side_at(a, b->p[j], &tp, &tm, distinct);
+        side_at(a, b->p[j], &tp, &tm, 0);
         fp[5 + j] = tp + b->own_up[j];
         fm[5 + j] = tm + b->own_dn[j];
     }
@@ -350,7 +346,6 @@ static inline __attribute__((always_inline)) vd solve_sides(vside *a, vside *b, 
      * tells which. Among equal breakpoints the scalar takes side b's
      * first, else side a's first; walking left side b's last, else a's
      * last: the order of the updates below reproduces that. */
-    vd best_r = inf, best_l = -inf, fm_r = zero, fp_l = zero;
 #pragma GCC unroll 16
     for (int i = 0; i < 10; i++) {
         int j = i < 5 ? 4 - i : 14 - i; /* a4..a0, b4..b0 */
@@ -366,6 +361,53 @@ static inline __attribute__((always_inline)) vd solve_sides(vside *a, vside *b, 
         best_l = sel(upd, x, best_l);
         fp_l = sel(upd, fp[j], fp_l);
     }
+    *best_r_out = best_r;
+    *fm_r_out = fm_r;
+    *best_l_out = best_l;
+    *fp_l_out = fp_l;
+}
+
+/* The lanes' middle derivatives from their sides a, b and target m.
+ * distinct = 1 when any_equal found no equal values in any lane. */
+static inline __attribute__((always_inline)) vd solve_sides(vside *a, vside *b, vd m, int distinct)
+{
+    side_ends(a, distinct);
+    side_ends(b, distinct);
+    vd ap, am, bp, bm;
+    side_at(a, m, &ap, &am, distinct);
+    side_at(b, m, &bp, &bm, distinct);
+    vd fpm = ap + bp, fmm = am + bm;
+
+    /* Every breakpoint: F' just left and right, the stops of both walks. */
+    vd inf = splat(INFINITY), zero = splat(0.0);
+    vd best_r = inf, best_l = -inf, fm_r = zero, fp_l = zero;
+    if (distinct) {
+        /* No two breakpoints are equal in any lane, so the order of the
+         * updates is free: F' at each breakpoint goes straight into both
+         * walks (below), and nothing of it stays live. */
+#pragma GCC unroll 16
+        for (int j = 0; j < 10; j++) {
+            vd x = j < 5 ? a->p[j] : b->p[j - 5], tp, tm, fpj, fmj;
+            if (j < 5) {
+                side_at(b, x, &tp, &tm, 1);
+                fpj = a->own_up[j] + tp;
+                fmj = a->own_dn[j] + tm;
+            } else {
+                side_at(a, x, &tp, &tm, 1);
+                fpj = tp + b->own_up[j - 5];
+                fmj = tm + b->own_dn[j - 5];
+            }
+            wb_mask upd = mle(mle(lt(m, x), zero, fpj), x, best_r);
+            best_r = sel(upd, x, best_r);
+            fm_r = sel(upd, fmj, fm_r);
+            upd = mle(mle(lt(x, m), fmj, zero), best_l, x);
+            best_l = sel(upd, x, best_l);
+            fp_l = sel(upd, fpj, fp_l);
+        }
+    } else {
+        solve_walks(a, b, m, &best_r, &fm_r, &best_l, &fp_l);
+    }
+
     wb_mask root_r = lt(zero, fm_r), root_l = lt(fp_l, zero);
     /* The piece before the right stop and after the left stop. */
     vd prev_r = -inf, next_l = inf;
