@@ -346,7 +346,8 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
                            double *work)
 {
     size_t d = s->d;
-    double E[FRAME_BATCH * 4 * FRAME_BATCH_DMAX];
+    /* E[(f d + c) FRAME_BATCH + w]: coordinate c of window w's vector f. */
+    double E[FRAME_BATCH * 4 * FRAME_BATCH_DMAX], Ew[4 * FRAME_BATCH_DMAX];
     double hs[4][4][FRAME_BATCH], res[4][FRAME_BATCH], one[16];
     double X[FRAME_BATCH_DMAX * (FRAME_BATCH + 4)]; /* the block's rows, by coordinate */
     int nbw[FRAME_BATCH];
@@ -366,11 +367,14 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
                 const double *v5[5];
                 for (int j = 0; j < 5; j++)
                     v5[j] = in + (first + (size_t)j) * d;
-                int nb = frame_and_slopes(5, d, s->du + first, v5, E + w * 4 * d, one, work);
+                int nb = frame_and_slopes(5, d, s->du + first, v5, Ew, one, work);
                 nbw[w] = nb;
                 for (int f = 0; f < 4; f++)
                     for (int j = 0; j < 4; j++)
                         hs[f][j][w] = f < nb ? one[4 * f + j] : 0.0;
+                for (int f = 0; f < nb; f++)
+                    for (size_t c = 0; c < d; c++)
+                        E[((size_t)f * d + c) * FRAME_BATCH + w] = Ew[(size_t)f * d + c];
             }
             maxnb = nbw[w] > maxnb ? nbw[w] : maxnb;
         }
@@ -381,12 +385,11 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
          * wait for the store of the previous one. */
         for (size_t w = 0; w < nw; w++) {
             double *o = out + (i0 + w) * d;
-            const double *Ew = E + w * 4 * d;
             int nb = nbw[w];
             for (size_t c = 0; c < d; c++) {
                 double acc = 0.0;
                 for (int f = 0; f < nb; f++)
-                    acc += res[f][w] * Ew[(size_t)f * d + c];
+                    acc += res[f][w] * E[((size_t)f * d + c) * FRAME_BATCH + w];
                 o[c] = acc;
             }
         }

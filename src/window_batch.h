@@ -50,9 +50,10 @@ const char *l1s_simd_name(l1s_simd path);
  * The local frame of nw consecutive five-point windows in R^d, 2 <= d <=
  * L1S_FRAME_BATCH_DMAX, as the kernel's per-window code computes it (same
  * bits): X[c * ld + r] is coordinate c of row r (window w has rows w..w+4),
- * du[r] the step from row r to r + 1. Window w's frame vectors go to
- * E + w * 4 * d (vector f at f * d), its slope j along vector f to
- * hs[(4 f + j) * stride + w] (0 for f >= nb), and nb[w] is the frame's size,
+ * du[r] the step from row r to r + 1. Coordinate c of window w's frame
+ * vector f goes to E[(f d + c) * stride + w], its slope j along vector f to
+ * hs[(4 f + j) * stride + w] (f < min(d, 4); 0 for f >= nb), and nb[w] is
+ * the frame's size,
  * or -1 where the window needs the per-window code (rescaling, non-finite
  * values). Returns 0 if the selected path has no batched frame (scalar).
  */

@@ -560,23 +560,20 @@ static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t 
         vd duv[4];
         for (int j = 0; j < 4; j++)
             duv[j] = load_lanes(du + w0 + (size_t)j, lanes, 1.0);
-        for (size_t f = 0; f < 4; f++) {
+        for (size_t f = 0; f < kmax; f++) {
             vd z[5];
             for (int j = 0; j < 5; j++)
-                z[j] = f < kmax ? dot_lanes(q[j], e[f], d) : splat(0.0);
+                z[j] = dot_lanes(q[j], e[f], d);
             for (int j = 0; j < 4; j++) {
                 vd hj = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
                 store_lanes(hs + (f * 4 + (size_t)j) * stride + w0, hj, lanes);
             }
+            for (size_t c = 0; c < d; c++)
+                store_lanes(E + (f * d + c) * stride + w0, e[f][c], lanes);
         }
         wb_mask ok = mand(finite, plain);
-        for (size_t l = 0; l < lanes; l++) {
-            double *El = E + (w0 + l) * 4 * d;
-            for (size_t f = 0; f < kmax; f++)
-                for (size_t c = 0; c < d; c++)
-                    El[f * d + c] = e[f][c][l];
+        for (size_t l = 0; l < lanes; l++)
             nb[w0 + l] = mask_lane(ok, (int)l) ? (int)k[l] : -1;
-        }
     }
 }
 
