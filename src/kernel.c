@@ -324,9 +324,13 @@ static void axes_interior(const l1s_seq *s, const double *in, double *out, size_
     for (size_t c = 0; c < d; c++)
         for (size_t i0 = lo; i0 < hi; i0 += AXES_BATCH) {
             size_t nw = hi - i0 < AXES_BATCH ? hi - i0 : AXES_BATCH;
-            for (size_t j = 0; j < nw + 3; j++) {
-                size_t q = i0 - 2 + j;
-                h[j] = (in[(q + 1) * d + c] - in[q * d + c]) / du[q];
+            if (d == 1) {
+                l1s_slopes_batch(nw + 3, in + i0 - 2, du + i0 - 2, h);
+            } else {
+                for (size_t j = 0; j < nw + 3; j++) {
+                    size_t q = i0 - 2 + j;
+                    h[j] = (in[(q + 1) * d + c] - in[q * d + c]) / du[q];
+                }
             }
             /* b is written by the batch before it is read. */
             // cppcheck-suppress legacyUninitvar

@@ -7,6 +7,7 @@
 
 #define WB_LANES 4
 #define WB_FUNC l1s_b3_avx2
+#define WB_SLOPES_FUNC l1s_slopes_avx2
 #define WB_FRAME_FUNC l1s_frame5_avx2
 
 typedef double wb_vd __attribute__((vector_size(WB_LANES * 8)));
@@ -26,6 +27,11 @@ void l1s_b3_avx2(size_t n, const double *h1, const double *h2, const double *h3,
                  double *out)
 {
     l1s_b3_portable(n, h1, h2, h3, h4, out);
+}
+
+void l1s_slopes_avx2(size_t n, const double *z, const double *du, double *h)
+{
+    l1s_slopes_portable(n, z, du, h);
 }
 
 void l1s_frame5_avx2(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,

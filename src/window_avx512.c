@@ -8,6 +8,7 @@
 
 #define WB_LANES 8
 #define WB_FUNC l1s_b3_avx512
+#define WB_SLOPES_FUNC l1s_slopes_avx512
 #define WB_FRAME_FUNC l1s_frame5_avx512
 #define WB_NATIVE_MASKS
 
@@ -80,6 +81,11 @@ void l1s_b3_avx512(size_t n, const double *h1, const double *h2, const double *h
                    double *out)
 {
     l1s_b3_portable(n, h1, h2, h3, h4, out);
+}
+
+void l1s_slopes_avx512(size_t n, const double *z, const double *du, double *h)
+{
+    l1s_slopes_portable(n, z, du, h);
 }
 
 void l1s_frame5_avx512(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,

@@ -111,6 +111,21 @@ int l1s_frame5_batch(size_t nw, size_t d, const double *X, size_t ld, const doub
     return 1;
 }
 
+static void slopes_scalar(size_t n, const double *z, const double *du, double *h)
+{
+    for (size_t j = 0; j < n; j++)
+        h[j] = (z[j + 1] - z[j]) / du[j];
+}
+
+typedef void (*slopes_fn)(size_t, const double *, const double *, double *);
+static const slopes_fn slopes_path_fn[L1S_SIMD_COUNT] = {slopes_scalar, l1s_slopes_portable,
+                                                         l1s_slopes_avx2, l1s_slopes_avx512};
+
+void l1s_slopes_batch(size_t n, const double *z, const double *du, double *h)
+{
+    slopes_path_fn[l1s_simd_selected()](n, z, du, h);
+}
+
 void l1s_window_b3_batch(size_t n, const double *h1, const double *h2, const double *h3,
                          const double *h4, double *out)
 {

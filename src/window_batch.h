@@ -61,6 +61,10 @@ const char *l1s_simd_name(l1s_simd path);
 int l1s_frame5_batch(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
                      double *hs, size_t stride, int *nb);
 
+/* h[j] = (z[j + 1] - z[j]) / du[j] for j < n on the selected path (the same
+ * bits on every path: one division per slope, lane by lane). */
+void l1s_slopes_batch(size_t n, const double *z, const double *du, double *h);
+
 /* The paths' entry points (window_portable.c, window_avx2.c,
  * window_avx512.c); *_built is 0 when the compiler could not target it. */
 void l1s_b3_portable(size_t n, const double *h1, const double *h2, const double *h3,
@@ -75,6 +79,9 @@ void l1s_frame5_avx2(size_t nw, size_t d, const double *X, size_t ld, const doub
                      double *hs, size_t stride, int *nb);
 void l1s_frame5_avx512(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
                        double *hs, size_t stride, int *nb);
+void l1s_slopes_portable(size_t n, const double *z, const double *du, double *h);
+void l1s_slopes_avx2(size_t n, const double *z, const double *du, double *h);
+void l1s_slopes_avx512(size_t n, const double *z, const double *du, double *h);
 extern const int l1s_b3_avx2_built, l1s_b3_avx512_built;
 
 #endif

@@ -7,6 +7,7 @@
  *
  *   WB_LANES         lanes per vector (2, 4 or 8)
  *   WB_FUNC          the name of the batch function to define
+ *   WB_SLOPES_FUNC   the name of the slope function to define
  *   wb_sqrt(vd)      lane-wise correctly rounded square root
  *
  * Why the bits are the scalar solver's (src/window.c, docs/method.md
@@ -460,6 +461,17 @@ static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
     return solve_sides(&a, &b, m, 1);
 }
 
+void WB_SLOPES_FUNC(size_t n, const double *z, const double *du, double *h)
+{
+    size_t j = 0;
+    for (; j + WB_LANES <= n; j += WB_LANES) {
+        vd hj = (load(z + j + 1) - load(z + j)) / load(du + j);
+        memcpy(h + j, &hj, sizeof hj);
+    }
+    for (; j < n; j++)
+        h[j] = (z[j + 1] - z[j]) / du[j];
+}
+
 void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, const double *h4,
              double *out)
 {
@@ -469,9 +481,10 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
         vd r = solve_lanes(g1, g2, g3, g4);
         memcpy(out + i, &r, sizeof r);
         wb_mask ok = plain_lanes(g1, g2, g3, g4);
-        for (int k = 0; k < WB_LANES; k++)
-            if (!mask_lane(ok, k))
-                out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);
+        if (mask_any(mandn(ok, eq(splat(0.0), splat(0.0))))) /* some lane not ok */
+            for (int k = 0; k < WB_LANES; k++)
+                if (!mask_lane(ok, k))
+                    out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);
     }
     for (; i < n; i++)
         out[i] = l1s_window_b3(h1[i], h2[i], h3[i], h4[i]);

@@ -5,6 +5,7 @@
 
 #define WB_LANES 2
 #define WB_FUNC l1s_b3_portable
+#define WB_SLOPES_FUNC l1s_slopes_portable
 #define WB_FRAME_FUNC l1s_frame5_portable
 
 typedef double wb_vd __attribute__((vector_size(WB_LANES * 8)));
