@@ -341,6 +341,21 @@ def eval_section(R, out):
               note="ratios are rates (above 1: faster than GSL's gsl_interp_eval)")
 
 
+def object_section(R, out):
+    """The spline object at n = 1e6, d = 3, K = 2 (bench_eval.c)."""
+    rows = []
+    for fam, what in (("curve_build/fit", "l1s_fit_curve (the fit alone)"),
+                      ("curve_build/from_derivs", "l1s_curve_from_derivs (build from the fit)"),
+                      ("curve_build/curve_fit", "l1s_curve_fit (fit + build)"),
+                      ("curve_object/sample", "l1s_curve_sample by arc length, 1e6, table included")):
+        recs = R.find(fam, n=1000000, d=3, K=2)
+        if len(recs) == 1:
+            rows.append([what, fmt_time(recs[0][1]["seconds"])])
+    if rows:
+        out.title("Spline object, n = 1e6, d = 3, K = 2 (default threads)")
+        out.table(["call", "time"], rows)
+
+
 def tune_section(R, out):
     ch = R.find("tune_chunk")
     th = R.find("tune_threads")
@@ -557,6 +572,7 @@ def main():
     scaling = []
     scaling_section(R, out, scaling)
     eval_section(R, out)
+    object_section(R, out)
     tune_section(R, out)
     mem_section(mem, out)
     cli = []
