@@ -152,29 +152,16 @@ static void geom_setup(seg_geom *sg, const l1s_curve *cv, size_t seg, double tol
 /* Nodes per call of the vectorisable speed loop. */
 #define SPEED_LANES 16
 
-/*
- * The speed (times 2^-e) of a GEOM_QUAD segment at count <= SPEED_LANES
- * local variables s, all <= 1/2 (low) or all > 1/2: Horner in t = s / (1 -
- * s) on the coefficients from the top, or in (1 - s) / s from the bottom,
- * times (1 - s)^m or s^m. Written lane by lane over fixed-size arrays so
- * that the compiler vectorises it; every lane is computed alone (no
- * reduction across lanes), so the bits do not depend on the grouping.
- */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
-/* Wider vectors where the CPU has them: every lane is computed alone, in
- * the same order, without contraction (-ffp-contract=off), so each clone
- * gives the same bits. */
-#define SPEED_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define SPEED_CLONES
-#endif
-SPEED_CLONES
-static void quad_speed(const seg_geom *sg, int count, const double *s, double *v, int low)
+/* The body over L lanes (L >= count; the lanes past count compute a dummy
+ * node): a short call (the Newton steps ask for one or two speeds) does not
+ * pay for sixteen. */
+static inline __attribute__((always_inline)) void
+quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int low, const int L)
 {
     int m = sg->m;
     size_t d = sg->d;
     double t[SPEED_LANES], b[SPEED_LANES], pw[SPEED_LANES], sum[SPEED_LANES], acc[SPEED_LANES];
-    for (int k = 0; k < SPEED_LANES; k++) {
+    for (int k = 0; k < L; k++) {
         double x = k < count ? s[k] : 0.25;
         double base = low ? 1.0 - x : x;
         t[k] = (low ? x : 1.0 - x) / base;
@@ -184,31 +171,59 @@ static void quad_speed(const seg_geom *sg, int count, const double *s, double *v
     }
     for (int e = m; e; e >>= 1) {
         if (e & 1)
-            for (int k = 0; k < SPEED_LANES; k++)
+            for (int k = 0; k < L; k++)
                 pw[k] *= b[k];
-        for (int k = 0; k < SPEED_LANES; k++)
+        for (int k = 0; k < L; k++)
             b[k] *= b[k];
     }
     for (size_t c = 0; c < d; c++) {
         const double *g = sg->g + c * (size_t)(m + 1);
         if (low) {
-            for (int k = 0; k < SPEED_LANES; k++)
+            for (int k = 0; k < L; k++)
                 acc[k] = g[m];
             for (int i = m - 1; i >= 0; i--)
-                for (int k = 0; k < SPEED_LANES; k++)
+                for (int k = 0; k < L; k++)
                     acc[k] = acc[k] * t[k] + g[i];
         } else {
-            for (int k = 0; k < SPEED_LANES; k++)
+            for (int k = 0; k < L; k++)
                 acc[k] = g[0];
             for (int i = 1; i <= m; i++)
-                for (int k = 0; k < SPEED_LANES; k++)
+                for (int k = 0; k < L; k++)
                     acc[k] = acc[k] * t[k] + g[i];
         }
-        for (int k = 0; k < SPEED_LANES; k++)
+        for (int k = 0; k < L; k++)
             sum[k] += acc[k] * acc[k];
     }
+    for (int k = 0; k < L; k++)
+        sum[k] = pw[k] * sqrt(sum[k]);
     for (int k = 0; k < count; k++)
-        v[k] = pw[k] * sqrt(sum[k]);
+        v[k] = sum[k];
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
+/* Wider vectors where the CPU has them: every lane is computed alone, in
+ * the same order, without contraction (-ffp-contract=off), so each clone
+ * gives the same bits. */
+#define SPEED_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define SPEED_CLONES
+#endif
+
+/*
+ * The speed (times 2^-e) of a GEOM_QUAD segment at count <= SPEED_LANES
+ * local variables s, all <= 1/2 (low) or all > 1/2: Horner in t = s / (1 -
+ * s) on the coefficients from the top, or in (1 - s) / s from the bottom,
+ * times (1 - s)^m or s^m. Written lane by lane over fixed-size arrays so
+ * that the compiler vectorises it; every lane is computed alone (no
+ * reduction across lanes), so the bits do not depend on the grouping.
+ */
+SPEED_CLONES
+static void quad_speed(const seg_geom *sg, int count, const double *s, double *v, int low)
+{
+    if (count <= 4)
+        quad_speed_lanes(sg, count, s, v, low, 4);
+    else
+        quad_speed_lanes(sg, count, s, v, low, SPEED_LANES);
 }
 
 /* The speed (times 2^-e) at count <= SPEED_LANES local variables s. */
