@@ -509,84 +509,122 @@ static inline vd dot_lanes(const vd *a, const vd *b, size_t d)
 
 /* The body, inlined for each small d so that its loops over coordinates
  * unroll (d = 2, 3, 4) and once for the other d. */
+/* Two groups of WB_LANES windows go through each step together (the loops
+ * over g), so that the long chains of square roots and divisions of one
+ * group's Gram-Schmidt overlap the other's. Each group's arithmetic is the
+ * one-group code's, in the same order. */
+enum { FRAME_G = 2 };
+
 static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t d, const double *X,
                                                               size_t ld, const double *du,
                                                               double *E, double *hs, size_t stride,
                                                               int *nb)
 {
-    enum { DMAX = L1S_FRAME_BATCH_DMAX };
+    enum { DMAX = L1S_FRAME_BATCH_DMAX, G = FRAME_G };
     size_t kmax = d < 4 ? d : 4;
-    for (size_t w0 = 0; w0 < nw; w0 += WB_LANES) {
-        vd v[5][DMAX], q[5][DMAX], wv[4][DMAX], e[4][DMAX];
-        size_t lanes = nw - w0 < WB_LANES ? nw - w0 : WB_LANES;
-        for (int j = 0; j < 5; j++)
-            for (size_t c = 0; c < d; c++)
-                v[j][c] = load_lanes(X + c * ld + w0 + (size_t)j, lanes, 0.0);
-        vd vmax = splat(0.0), big = splat(0.0);
-        wb_mask finite = eq(vmax, vmax); /* all true */
-        for (int j = 0; j < 5; j++)
-            for (size_t c = 0; c < d; c++) {
-                q[j][c] = v[j][c] - v[2][c];
-                vd a = vabs(v[j][c]);
-                finite = mand(finite, le(a, splat(1.79769313486231570815e308)));
-                vmax = sel(lt(vmax, a), a, vmax);
-            }
-        for (size_t c = 0; c < d; c++) {
-            wv[0][c] = v[3][c] - v[1][c];
-            wv[1][c] = (v[3][c] - v[2][c]) + (v[1][c] - v[2][c]);
-            wv[2][c] = v[4][c] - v[0][c];
-            wv[3][c] = (v[4][c] - v[2][c]) + (v[0][c] - v[2][c]);
+    for (size_t w00 = 0; w00 < nw; w00 += G * WB_LANES) {
+        vd v[G][5][DMAX], q[G][5][DMAX], wv[G][4][DMAX], e[G][4][DMAX];
+        vd vmax[G], big[G], noise[G], k[G];
+        wb_mask finite[G], plain[G];
+        size_t lanes[G], w0[G];
+        for (int g = 0; g < G; g++) {
+            w0[g] = w00 + (size_t)g * WB_LANES;
+            lanes[g] = w0[g] >= nw ? 0 : nw - w0[g] < WB_LANES ? nw - w0[g] : WB_LANES;
         }
-        vd noise = 0x1p-42 * vmax;
-        for (int i = 0; i < 4; i++)
-            for (size_t c = 0; c < d; c++) {
-                vd a = vabs(wv[i][c]);
-                big = sel(lt(big, a), a, big);
-            }
-        /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
-        wb_mask plain =
-            mor(eq(big, splat(0.0)), mand(le(big, splat(0x1p+500)), le(splat(0x1p-500), big)));
-        for (int f = 0; f < 4; f++)
+        for (int j = 0; j < 5; j++)
             for (size_t c = 0; c < d; c++)
-                e[f][c] = splat(0.0);
-        vd k = splat(0.0);
+                for (int g = 0; g < G; g++)
+                    v[g][j][c] = load_lanes(X + c * ld + w0[g] + (size_t)j, lanes[g], 0.0);
+        for (int g = 0; g < G; g++) {
+            vmax[g] = splat(0.0);
+            big[g] = splat(0.0);
+            finite[g] = eq(vmax[g], vmax[g]); /* all true */
+        }
+        for (int j = 0; j < 5; j++)
+            for (size_t c = 0; c < d; c++)
+                for (int g = 0; g < G; g++) {
+                    q[g][j][c] = v[g][j][c] - v[g][2][c];
+                    vd a = vabs(v[g][j][c]);
+                    finite[g] = mand(finite[g], le(a, splat(1.79769313486231570815e308)));
+                    vmax[g] = sel(lt(vmax[g], a), a, vmax[g]);
+                }
+        for (size_t c = 0; c < d; c++)
+            for (int g = 0; g < G; g++) {
+                wv[g][0][c] = v[g][3][c] - v[g][1][c];
+                wv[g][1][c] = (v[g][3][c] - v[g][2][c]) + (v[g][1][c] - v[g][2][c]);
+                wv[g][2][c] = v[g][4][c] - v[g][0][c];
+                wv[g][3][c] = (v[g][4][c] - v[g][2][c]) + (v[g][0][c] - v[g][2][c]);
+            }
+        for (int g = 0; g < G; g++)
+            noise[g] = 0x1p-42 * vmax[g];
+        for (int i = 0; i < 4; i++)
+            for (size_t c = 0; c < d; c++)
+                for (int g = 0; g < G; g++) {
+                    vd a = vabs(wv[g][i][c]);
+                    big[g] = sel(lt(big[g], a), a, big[g]);
+                }
+        /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
+        for (int g = 0; g < G; g++)
+            plain[g] = mor(eq(big[g], splat(0.0)),
+                           mand(le(big[g], splat(0x1p+500)), le(splat(0x1p-500), big[g])));
+        for (int g = 0; g < G; g++) {
+            for (int f = 0; f < 4; f++)
+                for (size_t c = 0; c < d; c++)
+                    e[g][f][c] = splat(0.0);
+            k[g] = splat(0.0);
+        }
         for (int i = 0; i < 4; i++) {
-            vd *r = wv[i];
-            vd n0 = wb_sqrt(dot_lanes(r, r, d));
-            wb_mask take = mand(lt(noise, n0), lt(k, splat((double)kmax)));
+            vd n0[G], nr[G];
+            wb_mask take[G];
+            for (int g = 0; g < G; g++) {
+                n0[g] = wb_sqrt(dot_lanes(wv[g][i], wv[g][i], d));
+                take[g] = mand(lt(noise[g], n0[g]), lt(k[g], splat((double)kmax)));
+            }
             size_t filled = (size_t)i < kmax ? (size_t)i : kmax; /* slots any lane can hold */
             for (int pass = 0; pass < 2; pass++)
-                for (size_t j = 0; j < filled; j++) {
-                    vd p = dot_lanes(r, e[j], d);
+                for (size_t j = 0; j < filled; j++)
+                    for (int g = 0; g < G; g++) {
+                        vd *r = wv[g][i];
+                        vd p = dot_lanes(r, e[g][j], d);
+                        for (size_t c = 0; c < d; c++)
+                            r[c] = r[c] - p * e[g][j][c];
+                    }
+            for (int g = 0; g < G; g++) {
+                vd *r = wv[g][i];
+                nr[g] = wb_sqrt(dot_lanes(r, r, d));
+                take[g] = mand(take[g], mand(lt(1e-12 * n0[g], nr[g]), lt(noise[g], nr[g])));
+            }
+            for (int g = 0; g < G; g++) {
+                vd *r = wv[g][i];
+                for (size_t f = 0; f < kmax; f++) {
+                    wb_mask into = mand(take[g], eq(k[g], splat((double)f)));
                     for (size_t c = 0; c < d; c++)
-                        r[c] = r[c] - p * e[j][c];
+                        e[g][f][c] = sel(into, r[c] / nr[g], e[g][f][c]);
                 }
-            vd nr = wb_sqrt(dot_lanes(r, r, d));
-            take = mand(take, mand(lt(1e-12 * n0, nr), lt(noise, nr)));
+                k[g] = sel(take[g], k[g] + 1.0, k[g]);
+            }
+        }
+        for (int g = 0; g < G; g++) {
+            if (!lanes[g])
+                continue;
+            vd duv[4];
+            for (int j = 0; j < 4; j++)
+                duv[j] = load_lanes(du + w0[g] + (size_t)j, lanes[g], 1.0);
             for (size_t f = 0; f < kmax; f++) {
-                wb_mask into = mand(take, eq(k, splat((double)f)));
+                vd z[5];
+                for (int j = 0; j < 5; j++)
+                    z[j] = dot_lanes(q[g][j], e[g][f], d);
+                for (int j = 0; j < 4; j++) {
+                    vd hj = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
+                    store_lanes(hs + (f * 4 + (size_t)j) * stride + w0[g], hj, lanes[g]);
+                }
                 for (size_t c = 0; c < d; c++)
-                    e[f][c] = sel(into, r[c] / nr, e[f][c]);
+                    store_lanes(E + (f * d + c) * stride + w0[g], e[g][f][c], lanes[g]);
             }
-            k = sel(take, k + 1.0, k);
+            wb_mask ok = mand(finite[g], plain[g]);
+            for (size_t l = 0; l < lanes[g]; l++)
+                nb[w0[g] + l] = mask_lane(ok, (int)l) ? (int)k[g][l] : -1;
         }
-        vd duv[4];
-        for (int j = 0; j < 4; j++)
-            duv[j] = load_lanes(du + w0 + (size_t)j, lanes, 1.0);
-        for (size_t f = 0; f < kmax; f++) {
-            vd z[5];
-            for (int j = 0; j < 5; j++)
-                z[j] = dot_lanes(q[j], e[f], d);
-            for (int j = 0; j < 4; j++) {
-                vd hj = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
-                store_lanes(hs + (f * 4 + (size_t)j) * stride + w0, hj, lanes);
-            }
-            for (size_t c = 0; c < d; c++)
-                store_lanes(E + (f * d + c) * stride + w0, e[f][c], lanes);
-        }
-        wb_mask ok = mand(finite, plain);
-        for (size_t l = 0; l < lanes; l++)
-            nb[w0 + l] = mask_lane(ok, (int)l) ? (int)k[l] : -1;
     }
 }
 
