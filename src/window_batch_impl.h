@@ -594,9 +594,12 @@ static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t 
                 nr[g] = wb_sqrt(dot_lanes(r, r, d));
                 take[g] = mand(take[g], mand(lt(1e-12 * n0[g], nr[g]), lt(noise[g], nr[g])));
             }
+            /* Before vector i a lane holds at most i frame vectors, so the
+             * slot it fills is at most i. */
+            size_t slots = (size_t)i + 1 < kmax ? (size_t)i + 1 : kmax;
             for (int g = 0; g < G; g++) {
                 vd *r = wv[g][i];
-                for (size_t f = 0; f < kmax; f++) {
+                for (size_t f = 0; f < slots; f++) {
                     wb_mask into = mand(take[g], eq(k[g], splat((double)f)));
                     for (size_t c = 0; c < d; c++)
                         e[g][f][c] = sel(into, r[c] / nr[g], e[g][f][c]);
