@@ -48,7 +48,10 @@ def parse_key(run_name):
 class Results:
     def __init__(self, path):
         with open(path) as f:
-            doc = json.load(f)
+            text = f.read()
+        # A --filter that matches no benchmark (e.g. --filter=cli) leaves
+        # the JSON file empty.
+        doc = json.loads(text) if text.strip() else {}
         self.context = doc.get("context", {})
         self.rows = []  # (family, kv, record) of the figure we use
         self.errors = []
