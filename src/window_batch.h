@@ -50,15 +50,20 @@ const char *l1s_simd_name(l1s_simd path);
  * The local frame of nw consecutive five-point windows in R^d, 2 <= d <=
  * L1S_FRAME_BATCH_DMAX, as the kernel's per-window code computes it (same
  * bits): X[c * ld + r] is coordinate c of row r (window w has rows w..w+4),
- * du[r] the step from row r to r + 1. Window w's frame vectors go to
- * E + w * 4 * d (vector f at f * d), its slope j along vector f to
- * hs[(4 f + j) * stride + w] (0 for f >= nb), and nb[w] is the frame's size,
+ * du[r] the step from row r to r + 1. Coordinate c of window w's frame
+ * vector f goes to E[(f d + c) * stride + w], its slope j along vector f to
+ * hs[(4 f + j) * stride + w] (f < min(d, 4); 0 for f >= nb), and nb[w] is
+ * the frame's size,
  * or -1 where the window needs the per-window code (rescaling, non-finite
  * values). Returns 0 if the selected path has no batched frame (scalar).
  */
 #define L1S_FRAME_BATCH_DMAX 8
 int l1s_frame5_batch(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
                      double *hs, size_t stride, int *nb);
+
+/* h[j] = (z[j + 1] - z[j]) / du[j] for j < n on the selected path (the same
+ * bits on every path: one division per slope, lane by lane). */
+void l1s_slopes_batch(size_t n, const double *z, const double *du, double *h);
 
 /* The paths' entry points (window_portable.c, window_avx2.c,
  * window_avx512.c); *_built is 0 when the compiler could not target it. */
@@ -74,6 +79,9 @@ void l1s_frame5_avx2(size_t nw, size_t d, const double *X, size_t ld, const doub
                      double *hs, size_t stride, int *nb);
 void l1s_frame5_avx512(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
                        double *hs, size_t stride, int *nb);
+void l1s_slopes_portable(size_t n, const double *z, const double *du, double *h);
+void l1s_slopes_avx2(size_t n, const double *z, const double *du, double *h);
+void l1s_slopes_avx512(size_t n, const double *z, const double *du, double *h);
 extern const int l1s_b3_avx2_built, l1s_b3_avx512_built;
 
 #endif
