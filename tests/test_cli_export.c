@@ -679,6 +679,14 @@ static void test_measure(void **state)
     TC_RUN(&r, "measure", "--from", "-1", in);
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "not inside the curve's domain"));
+    /* The message names the domain's end (it named --from's value). */
+    const char *dom = strstr(r.err, "domain [0, ");
+    assert_non_null(dom);
+    double said = strtod(dom + strlen("domain [0, "), NULL);
+    tc_free(&r);
+    TC_RUN(&r, "measure", in);
+    assert_int_equal(r.status, 0);
+    assert_true(said == measure_value(r.out, "end"));
     tc_free(&r);
     tc_table_free(&dense);
     free(p);

@@ -159,10 +159,10 @@ static int measure_curve(const cli_opts *o, cli_out *out, cli_data *dt, cli_prog
     double start = l1s_curve_start(curve), end = l1s_curve_end(curve);
     double t0 = o->from_set ? o->from : start, t1 = o->to_set ? o->to : end;
     int closed = l1s_curve_closed(curve);
-    char b1[32], b2[32], b3[32];
+    char b1[32], b2[32], b3[32], b4[32];
     if (!closed && (t0 < start || t1 > end || t0 > end || t1 < start)) {
         cli_error("measure: [%s, %s] is not inside the curve's domain [%s, %s]", cli_num(t0, b1),
-                  cli_num(t1, b2), cli_num(start, b3), cli_num(end, b1));
+                  cli_num(t1, b2), cli_num(start, b3), cli_num(end, b4));
         l1s_curve_free(curve);
         return CLI_INPUT;
     }
