@@ -455,6 +455,72 @@ static void test_svg_order2_tolerance(void **state)
     free(p);
 }
 
+/* Coordinates near 1e17 (steps of 16 between doubles): the default SVG
+ * tolerance cannot be below that rounding (it was 1e-6 of the drawing's
+ * size, and every segment failed with "needs more than 4096 cubic
+ * pieces"); the path stays within a few such steps of the curve. A
+ * tolerance below the rounding is an error. */
+static void test_svg_large_offset(void **state)
+{
+    (void)state;
+    size_t n = 15;
+    double *p = loop_points(n, 2, 0);
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] = 1e17 + 4096.0 * p[i];
+    const char *in = write_csv("far.csv", n, 2, p);
+    const char *svg = tc_path("far.svg");
+    tc_result r;
+    TC_RUN(&r, "export", "--order", "2", "-o", svg, in);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "cubic pieces within"));
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--order", "2", "--count", "100001", in);
+    assert_int_equal(r.status, 0);
+    tc_table dense;
+    tc_parse_csv(r.out, &dense);
+    tc_free(&r);
+    char *text = tc_read(svg, NULL);
+    size_t cnt;
+    int z;
+    double *v = svg_path(text, &cnt, &z);
+    free(text);
+    assert_int_equal((cnt - 2) % 6, 0);
+    size_t pieces = (cnt - 2) / 6;
+    assert_true(pieces >= n - 1);
+    /* In long double relative to 1e17: the Bernstein sums are exact
+     * enough there, so what is measured is the path's own error. */
+    long double worst = 0;
+    for (size_t s = 0; s < pieces; s++) {
+        const double *b = v + 6 * s;
+        for (int q = 1; q <= 3; q++) {
+            long double x = q / 4.0L, y = 1 - x, pt[2];
+            for (int c = 0; c < 2; c++)
+                pt[c] = y * y * y * ((long double)b[c] - 1e17L) +
+                        3 * y * y * x * ((long double)b[2 + c] - 1e17L) +
+                        3 * y * x * x * ((long double)b[4 + c] - 1e17L) +
+                        x * x * x * ((long double)b[6 + c] - 1e17L);
+            long double best = INFINITY;
+            for (size_t k = 0; k < dense.rows; k++) {
+                long double dx = ((long double)dense.v[k * 3 + 1] - 1e17L) - pt[0];
+                long double dy = ((long double)dense.v[k * 3 + 2] - 1e17L) - pt[1];
+                long double dd = dx * dx + dy * dy;
+                best = dd < best ? dd : best;
+            }
+            worst = sqrtl(best) > worst ? sqrtl(best) : worst;
+        }
+    }
+    /* Samples about 1 apart (length 7e4); doubles here 16 apart. */
+    assert_true(worst <= 4 * 16 + 1);
+    TC_RUN(&r, "export", "--order", "2", "--svg-tolerance", "1", "-o", tc_path("far1.svg"), in);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "below the rounding of coordinates of this size"));
+    tc_free(&r);
+    assert_false(tc_exists(tc_path("far1.svg")));
+    tc_table_free(&dense);
+    free(v);
+    free(p);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -699,6 +765,7 @@ int main(void)
         cmocka_unit_test(test_functional_graph),
         cmocka_unit_test(test_svg_order1_exact),
         cmocka_unit_test(test_svg_order2_tolerance),
+        cmocka_unit_test(test_svg_large_offset),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_sample_extrapolate),
         cmocka_unit_test(test_cut),

@@ -3,6 +3,7 @@
  * l1spline export's writers (export.h). Every number is written with 17
  * significant digits, so a reader gets the doubles back exactly.
  */
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -273,18 +274,29 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                   b->dim);
         return CLI_INPUT;
     }
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, big = 0;
     for (size_t i = 0; i < b->nctrl; i++)
         for (int c = 0; c < 2; c++) {
             double v = b->ctrl[i * 2 + (size_t)c];
             lo[c] = v < lo[c] ? v : lo[c];
             hi[c] = v > hi[c] ? v : hi[c];
+            big = fabs(v) > big ? fabs(v) : big;
         }
     double w = hi[0] - lo[0], h = hi[1] - lo[1], diag = hypot(w, h);
     if (!(diag > 0) || !isfinite(diag))
         diag = 1;
+    /* The coordinates written are rounded to a few units in the last
+     * place of the largest one (1e17 + i: steps of 16): no cubic can be
+     * closer than that to the curve. */
+    double floor_tol = 8 * DBL_EPSILON * big;
+    if (tol > 0 && tol < floor_tol) {
+        cli_error("export: --svg-tolerance %g is below the rounding of coordinates of this size "
+                  "(%g)",
+                  tol, floor_tol);
+        return CLI_INPUT;
+    }
     if (!(tol > 0))
-        tol = 1e-6 * diag;
+        tol = fmax(1e-6 * diag, floor_tol);
     *tol_used = tol;
     double margin = 0.02 * diag;
     int order = l1s_curve_order(cv);
@@ -349,19 +361,22 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                 double worst = 0;
                 for (size_t j = 0; j < m; j++) {
                     size_t i0 = j * per, i1 = i0 + per;
+                    /* The cubic relative to its first point (c[0..1] = 0): no
+                     * rounding of products of large coordinates. */
                     double hh = t[i1] - t[i0], c[8];
                     for (int q = 0; q < 2; q++) {
-                        c[q] = pt[2 * i0 + (size_t)q];
-                        c[2 + q] = pt[2 * i0 + (size_t)q] + hh / 3 * tg[2 * i0 + (size_t)q];
-                        c[4 + q] = pt[2 * i1 + (size_t)q] - hh / 3 * tg[2 * i1 + (size_t)q];
-                        c[6 + q] = pt[2 * i1 + (size_t)q];
+                        double p0 = pt[2 * i0 + (size_t)q];
+                        c[q] = 0;
+                        c[2 + q] = (p0 + hh / 3 * tg[2 * i0 + (size_t)q]) - p0;
+                        c[4 + q] = (pt[2 * i1 + (size_t)q] - hh / 3 * tg[2 * i1 + (size_t)q]) - p0;
+                        c[6 + q] = pt[2 * i1 + (size_t)q] - p0;
                     }
                     for (size_t l = 1; l < per; l++) {
                         double v = (double)l / (double)per, r = 1 - v, dx = 0, dy = 0;
-                        double b0 = r * r * r, b1 = 3 * r * r * v, b2 = 3 * r * v * v,
-                               b3 = v * v * v;
-                        dx = b0 * c[0] + b1 * c[2] + b2 * c[4] + b3 * c[6] - pt[2 * (i0 + l)];
-                        dy = b0 * c[1] + b1 * c[3] + b2 * c[5] + b3 * c[7] - pt[2 * (i0 + l) + 1];
+                        double b1 = 3 * r * r * v, b2 = 3 * r * v * v, b3 = v * v * v;
+                        dx = b1 * c[2] + b2 * c[4] + b3 * c[6] - (pt[2 * (i0 + l)] - pt[2 * i0]);
+                        dy = b1 * c[3] + b2 * c[5] + b3 * c[7] -
+                             (pt[2 * (i0 + l) + 1] - pt[2 * i0 + 1]);
                         double dist = hypot(dx, dy);
                         worst = dist > worst ? dist : worst;
                     }
