@@ -521,6 +521,29 @@ static void test_svg_large_offset(void **state)
     free(p);
 }
 
+/* Tiny coordinates overflow the high derivatives (D^K grows as
+ * 1/step^(K-1)): the message said only "the coordinates are too large". */
+static void test_tiny_overflow_message(void **state)
+{
+    (void)state;
+    size_t n = 12;
+    double *p = loop_points(n, 2, 0);
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] *= 1e-300;
+    const char *in = write_csv("tiny.csv", n, 2, p);
+    tc_result r;
+    TC_RUN(&r, "export", "--order", "2", "-o", tc_path("tiny2.json"), in);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    TC_RUN(&r, "export", "--order", "5", "-o", tc_path("tiny5.json"), in);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "the fit overflows here"));
+    assert_non_null(strstr(r.err, "or the steps between points too small"));
+    tc_free(&r);
+    assert_false(tc_exists(tc_path("tiny5.json")));
+    free(p);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -767,6 +790,7 @@ int main(void)
         cmocka_unit_test(test_svg_order2_tolerance),
         cmocka_unit_test(test_svg_large_offset),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_tiny_overflow_message),
         cmocka_unit_test(test_sample_extrapolate),
         cmocka_unit_test(test_cut),
         cmocka_unit_test(test_measure),

@@ -73,7 +73,8 @@ int cli_point_failed(const cli_where *w, l1s_status st, size_t index)
         /* The readers refuse non-finite input, so this is arithmetic. */
         cli_where_error(w, index, CLI_NO_COL,
                         "the fit overflows here: a chord or a derivative exceeds the range of "
-                        "double (the coordinates are too large)");
+                        "double (the coordinates are too large, or the steps between points too "
+                        "small for derivatives of this order: D^K grows as 1/step^(K-1))");
         return CLI_INPUT;
     default:
         return -1;
