@@ -451,6 +451,12 @@ l1s_status l1s_curve_integral(const l1s_curve *curve, double t0, double t1, doub
             free(total);
         }
     }
+    /* An integral beyond the range of double (coordinates times the
+     * parameter's range, 1e300 * 1e300): the compensated sum of infinities
+     * is NaN, so no value is returned for it. */
+    for (size_t c = 0; c < d; c++)
+        if (!isfinite(out[c]))
+            return L1S_ERR_NOT_FINITE;
     return L1S_OK;
 }
 
@@ -554,5 +560,6 @@ l1s_status l1s_curve_area(const l1s_curve *curve, double *area)
     }
     free(g);
     *area = 0.5 * comp_value(&cs);
-    return L1S_OK;
+    /* An area beyond the range of double (coordinates of 1e200). */
+    return isfinite(*area) ? L1S_OK : L1S_ERR_NOT_FINITE;
 }

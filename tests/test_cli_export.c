@@ -781,6 +781,35 @@ static void test_measure(void **state)
     free(p);
 }
 
+/* Integrals beyond the range of double: a one-line error and exit 2, no
+ * output (measure printed integral_x,nan). */
+static void test_measure_overflow(void **state)
+{
+    (void)state;
+    size_t n = 12;
+    double *p = loop_points(n, 2, 0);
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] *= 1e300;
+    const char *in = write_csv("huge.csv", n, 2, p);
+    const char *out = tc_path("huge.txt");
+    tc_result r;
+    TC_RUN(&r, "measure", "-o", out, in);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "measure: the integral exceeds the range of double"));
+    assert_null(strstr(r.err, "nan"));
+    tc_free(&r);
+    assert_false(tc_exists(out));
+    /* The same points at 1e150 measure fine. */
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] *= 1e-150;
+    in = write_csv("big.csv", n, 2, p);
+    TC_RUN(&r, "measure", in);
+    assert_int_equal(r.status, 0);
+    assert_true(isfinite(measure_value(r.out, "integral_x")));
+    tc_free(&r);
+    free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -794,6 +823,7 @@ int main(void)
         cmocka_unit_test(test_sample_extrapolate),
         cmocka_unit_test(test_cut),
         cmocka_unit_test(test_measure),
+        cmocka_unit_test(test_measure_overflow),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }

@@ -246,6 +246,37 @@ static void test_domain_and_errors(void **state)
     l1s_curve_free(cv);
 }
 
+/* Integrals and areas beyond the range of double are L1S_ERR_NOT_FINITE:
+ * the compensated sum of overflowed segments was NaN, returned as OK. */
+static void test_overflow(void **state)
+{
+    (void)state;
+    /* A segment of length 1e300 at height 1e300 (C^1, slopes 0): its
+     * integral is 1e600. */
+    double u[2] = {0, 1e300}, der[2 * 2 * 2] = {1e300, 1e300, 1e300, -1e300, 0, 0, 0, 0};
+    l1s_curve *cv;
+    assert_int_equal(l1s_curve_from_derivs(&cv, 2, 2, 1, 0, u, 0.0, der), L1S_OK);
+    double out[2];
+    assert_int_equal(l1s_curve_integral(cv, 0.0, 1e300, out), L1S_ERR_NOT_FINITE);
+    /* A part that stays in range is fine: x = 1e300 over a length of 1e5. */
+    assert_int_equal(l1s_curve_integral(cv, 0.0, 1e5, out), L1S_OK);
+    assert_true(fabs(out[0] - 1e305) <= 1e-14 * 1e305);
+    l1s_curve_free(cv);
+    /* A closed triangle of size 1e200 (area 5e399), steps of 1 in u. */
+    double uc[3] = {0, 1, 2}, tri[3 * 2 * 2] = {0, 0, 1e200, 0, 0, 1e200, 0, 0, 0, 0, 0, 0};
+    assert_int_equal(l1s_curve_from_derivs(&cv, 3, 2, 1, 1, uc, 3.0, tri), L1S_OK);
+    double area = 0;
+    assert_int_equal(l1s_curve_area(cv, &area), L1S_ERR_NOT_FINITE);
+    l1s_curve_free(cv);
+    /* The same at 1e100 is in range: (1/2) 1e200, to rounding. */
+    for (int k = 0; k < 6; k++)
+        tri[k] *= 1e-100;
+    assert_int_equal(l1s_curve_from_derivs(&cv, 3, 2, 1, 1, uc, 3.0, tri), L1S_OK);
+    assert_int_equal(l1s_curve_area(cv, &area), L1S_OK);
+    assert_true(fabs(area - 0.5e200) <= 1e-14 * 0.5e200);
+    l1s_curve_free(cv);
+}
+
 static void test_antiderivative(void **state)
 {
     (void)state;
@@ -369,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_polynomial_exact),   cmocka_unit_test(test_linear_fit),
         cmocka_unit_test(test_against_quadrature), cmocka_unit_test(test_domain_and_errors),
         cmocka_unit_test(test_antiderivative),     cmocka_unit_test(test_area),
+        cmocka_unit_test(test_overflow),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -445,7 +445,9 @@ L1S_API l1s_status l1s_curve_solve(const l1s_curve *curve, size_t coord, double 
  * length times the mean of its control points; partial segments by the
  * Bernstein antiderivative), summed with compensation. t1 < t0 gives the
  * negative. Open curves: both inside the domain (else L1S_ERR_DOMAIN);
- * closed curves: any t, whole periods included. O(segments spanned). */
+ * closed curves: any t, whole periods included. O(segments spanned).
+ * L1S_ERR_NOT_FINITE: a bound is not finite, or an integral exceeds the
+ * range of double (then out's values are unspecified). */
 L1S_API l1s_status l1s_curve_integral(const l1s_curve *curve, double t0, double t1, double *out);
 
 /* The antiderivative in t of every coordinate, from the curve's start, as a
@@ -453,13 +455,15 @@ L1S_API l1s_status l1s_curve_integral(const l1s_curve *curve, double t0, double 
  * 2K + 2 pieces exactly): D^0 the integrals at the knots, D^j the curve's
  * D^(j-1). Closed curves give an open curve over one period with the knot
  * of the start repeated at the end (n + 1 knots). K = 16 gives
- * L1S_ERR_ORDER. Free with l1s_curve_free. */
+ * L1S_ERR_ORDER; integrals beyond the range of double L1S_ERR_NOT_FINITE.
+ * Free with l1s_curve_free. */
 L1S_API l1s_status l1s_curve_antiderivative(const l1s_curve *curve, l1s_curve **out);
 
 /* The signed area (counter-clockwise positive) enclosed by a closed planar
  * curve (d = 2), (1/2) of the integral of x dy - y dx over one period,
  * exact on products of Bernstein polynomials. Errors: L1S_ERR_NULL,
- * L1S_ERR_DIM (d != 2), L1S_ERR_STATE (an open curve). */
+ * L1S_ERR_DIM (d != 2), L1S_ERR_STATE (an open curve), L1S_ERR_NOT_FINITE
+ * (the area exceeds the range of double). */
 L1S_API l1s_status l1s_curve_area(const l1s_curve *curve, double *area);
 
 /* The 2K + 2 Bernstein (Bezier) control points of segment seg (< the

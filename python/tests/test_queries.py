@@ -184,6 +184,25 @@ def test_area_needs_a_closed_planar_curve():
         l1spline.L1Curve(points(8, 3, 1), closed=True).area()
 
 
+def test_integral_and_area_beyond_the_range_of_double_raise():
+    """Coordinates of 1e300 over chords of 1e300: the integrals are 1e600.
+    They were NaN, returned as results; the area of a closed curve at 1e200
+    likewise."""
+    pts = points(12, 2, 3)
+    c = l1spline.L1Curve(pts * 1e300)
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        c.integral(*c.domain)
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        l1spline.L1Curve(pts * 1e200, closed=True).area()
+    small = l1spline.L1Curve(pts * 1e100, closed=True)
+    ref = l1spline.L1Curve(pts, closed=True)
+    assert math.isclose(small.area(), ref.area() * 1e200, rel_tol=1e-13)
+    mid = l1spline.L1Curve(pts * 1e150)
+    base = l1spline.L1Curve(pts)
+    assert np.allclose(mid.integral(*mid.domain), base.integral(*base.domain) * 1e300,
+                       rtol=1e-13, atol=0)
+
+
 def dense_roots(c, coord, value, per_segment=400):
     """Roots by sign changes on a dense grid, refined by brentq."""
     u = breaks(c)

@@ -174,12 +174,22 @@ static int measure_curve(const cli_opts *o, cli_out *out, cli_data *dt, cli_prog
     size_t dim = dt->dim;
     double *integral = malloc(dim * sizeof(double)), length = 0, area = 0;
     l1s_status st = integral ? l1s_curve_integral(curve, t0, t1, integral) : L1S_ERR_NOMEM;
-    if (st == L1S_OK && !o->functional)
+    const char *what = "integral";
+    if (st == L1S_OK && !o->functional) {
+        what = "length";
         st = l1s_curve_length(curve, t0, t1, &length);
+    }
     int has_area = closed && dim == 2 && !o->functional;
-    if (st == L1S_OK && has_area)
+    if (st == L1S_OK && has_area) {
+        what = "area";
         st = l1s_curve_area(curve, &area);
-    if (st != L1S_OK) {
+    }
+    if (st == L1S_ERR_NOT_FINITE) {
+        /* Integrals of coordinates of 1e300 over parameters of 1e300. */
+        cli_error("measure: the %s exceeds the range of double (the coordinates are too large)",
+                  what);
+        rc = CLI_INPUT;
+    } else if (st != L1S_OK) {
         cli_error("measure: %s", l1s_status_message(st));
         rc = CLI_INTERNAL;
     } else {
