@@ -268,7 +268,7 @@ void cli_help_measure(void)
           "over it (parametric curves, to 1e-12 relative), the integral over it of\n"
           "every coordinate in the parameter (integral_NAME, exact on the Bernstein\n"
           "coefficients) and, for a closed plane curve, the signed enclosed area\n"
-          "(counter-clockwise positive).\n"
+          "(counter-clockwise positive; of the whole curve, whatever the interval).\n"
           "\n"
           "Options:\n"
           "  --from T0, --to T1 the interval (inside the domain of an open curve)\n"
