@@ -455,11 +455,11 @@ static void test_svg_order2_tolerance(void **state)
     free(p);
 }
 
-/* Coordinates near 1e17 (steps of 16 between doubles): the default SVG
- * tolerance cannot be below that rounding (it was 1e-6 of the drawing's
- * size, and every segment failed with "needs more than 4096 cubic
- * pieces"); the path stays within a few such steps of the curve. A
- * tolerance below the rounding is an error. */
+/* Coordinates near 1e17 (steps of 16 between doubles): no cubic can be
+ * closer to the curve than that rounding, so the SVG check discounts it
+ * (with the default tolerance, 1e-6 of the drawing's size, every segment
+ * failed with "needs more than 4096 cubic pieces"); the path stays within
+ * a few such steps of the curve, whatever the tolerance. */
 static void test_svg_large_offset(void **state)
 {
     (void)state;
@@ -511,11 +511,52 @@ static void test_svg_large_offset(void **state)
     }
     /* Samples about 1 apart (length 7e4); doubles here 16 apart. */
     assert_true(worst <= 4 * 16 + 1);
-    TC_RUN(&r, "export", "--order", "2", "--svg-tolerance", "1", "-o", tc_path("far1.svg"), in);
-    assert_int_equal(r.status, 2);
-    assert_non_null(strstr(r.err, "below the rounding of coordinates of this size"));
+    TC_RUN(&r, "export", "--order", "2", "--svg-tolerance", "1e-9", "-o", tc_path("far1.svg"), in);
+    assert_int_equal(r.status, 0);
     tc_free(&r);
-    assert_false(tc_exists(tc_path("far1.svg")));
+    assert_int_not_equal(tc_xml_ok(tc_path("far1.svg")), 0);
+    /* A functional fit with x near 1e17: its parameter is x, so the
+     * pieces' parameters round to steps of 16 too (the check compared the
+     * cubic at l / 8 of a piece with the curve at the rounded parameter). */
+    char fun[40 * 64];
+    size_t len = 0;
+    for (int i = 0; i < 40; i++)
+        len += (size_t)snprintf(fun + len, sizeof fun - len, "%.17g,%.17g\n", 1e17 + 64.0 * i,
+                                sin(i / 3.0));
+    const char *fin = tc_write_text("farfun.csv", fun);
+    const char *fsvg = tc_path("farfun.svg");
+    TC_RUN(&r, "export", "--functional", "--order", "2", "-o", fsvg, fin);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    text = tc_read(fsvg, NULL);
+    double *fv = svg_path(text, &cnt, &z);
+    free(text);
+    /* Every piece's end is a point of the graph: y(x) at the end's x. */
+    char *at = malloc(cnt * 16 + 1);
+    assert_non_null(at);
+    size_t alen = 0, ends = 0;
+    for (size_t k = 0; k + 1 < cnt; k += k == 0 ? 2 : 6) {
+        size_t e = k == 0 ? 0 : k + 4;
+        if (e + 1 >= cnt)
+            break;
+        alen += (size_t)snprintf(at + alen, cnt * 16 + 1 - alen, "%.17g\n", fv[e]);
+        ends++;
+    }
+    (void)alen;
+    const char *atf = tc_write_text("farfun_at.txt", at);
+    free(at);
+    TC_RUN(&r, "sample", "--functional", "--order", "2", "--at", atf, fin);
+    assert_int_equal(r.status, 0);
+    tc_table ys;
+    tc_parse_csv(r.out, &ys);
+    tc_free(&r);
+    assert_int_equal(ys.rows, ends);
+    for (size_t k = 0, j = 0; j < ends; k += k == 0 ? 2 : 6, j++) {
+        size_t e = k == 0 ? 0 : k + 4;
+        assert_true(fabs(fv[e + 1] - ys.v[j * 2 + 1]) <= 1e-12);
+    }
+    tc_table_free(&ys);
+    free(fv);
     tc_table_free(&dense);
     free(v);
     free(p);

@@ -274,30 +274,24 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                   b->dim);
         return CLI_INPUT;
     }
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, big = 0;
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, big[2] = {0, 0};
     for (size_t i = 0; i < b->nctrl; i++)
         for (int c = 0; c < 2; c++) {
             double v = b->ctrl[i * 2 + (size_t)c];
             lo[c] = v < lo[c] ? v : lo[c];
             hi[c] = v > hi[c] ? v : hi[c];
-            big = fabs(v) > big ? fabs(v) : big;
+            big[c] = fabs(v) > big[c] ? fabs(v) : big[c];
         }
     double w = hi[0] - lo[0], h = hi[1] - lo[1], diag = hypot(w, h);
     if (!(diag > 0) || !isfinite(diag))
         diag = 1;
-    /* The coordinates written are rounded to a few units in the last
-     * place of the largest one (1e17 + i: steps of 16): no cubic can be
-     * closer than that to the curve. */
-    double floor_tol = 8 * DBL_EPSILON * big;
-    if (tol > 0 && tol < floor_tol) {
-        cli_error("export: --svg-tolerance %g is below the rounding of coordinates of this size "
-                  "(%g)",
-                  tol, floor_tol);
-        return CLI_INPUT;
-    }
     if (!(tol > 0))
-        tol = fmax(1e-6 * diag, floor_tol);
+        tol = 1e-6 * diag;
     *tol_used = tol;
+    /* The coordinates are rounded to a few units in the last place of
+     * their largest value (x near 1e17: steps of 16), so no cubic can be
+     * closer than that to the curve: the check discounts it per axis. */
+    const double slack[2] = {8 * DBL_EPSILON * big[0], 8 * DBL_EPSILON * big[1]};
     double margin = 0.02 * diag;
     int order = l1s_curve_order(cv);
     cli_out_str(o, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -314,8 +308,9 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                        "<!-- l1spline export: order %d (degree %d) drawn as cubic pieces: each "
                        "segment split into 2^k equal parameter pieces, each the cubic with the "
                        "curve's position and tangent at its ends, k the least for which the "
-                       "cubics are within %.3g of the curve at %d points of every piece; y up "
-                       "(the group flips it) -->\n",
+                       "cubics are within %.3g of the curve at %d points of every piece (beyond "
+                       "8 ulps of each coordinate's largest value: their rounding); y up (the "
+                       "group flips it) -->\n",
                        order, 2 * order + 1, tol, SVG_CHECKS);
     cli_out_printf(o,
                    "<g transform=\"scale(1,-1)\">\n<path fill=\"none\" stroke=\"black\" "
@@ -372,12 +367,16 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                         c[6 + q] = pt[2 * i1 + (size_t)q] - p0;
                     }
                     for (size_t l = 1; l < per; l++) {
-                        double v = (double)l / (double)per, r = 1 - v, dx = 0, dy = 0;
+                        /* At the check point's own parameter: with t near 1e17
+                         * the grid rounds to steps of 16. */
+                        double v = hh > 0 ? (t[i0 + l] - t[i0]) / hh : 0.0, r = 1 - v;
+                        double dx = 0, dy = 0;
                         double b1 = 3 * r * r * v, b2 = 3 * r * v * v, b3 = v * v * v;
                         dx = b1 * c[2] + b2 * c[4] + b3 * c[6] - (pt[2 * (i0 + l)] - pt[2 * i0]);
                         dy = b1 * c[3] + b2 * c[5] + b3 * c[7] -
                              (pt[2 * (i0 + l) + 1] - pt[2 * i0 + 1]);
-                        double dist = hypot(dx, dy);
+                        double dist =
+                            hypot(fmax(fabs(dx) - slack[0], 0.0), fmax(fabs(dy) - slack[1], 0.0));
                         worst = dist > worst ? dist : worst;
                     }
                 }
