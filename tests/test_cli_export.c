@@ -326,6 +326,22 @@ static double *svg_path(const char *svg, size_t *count, int *closed)
     return v;
 }
 
+/* The local frame an SVG states for curves viewers could not draw, "(x -
+ * OX) 2^S and (y - OY) 2^S": 1 and the frame, or 0 (the curve's own
+ * coordinates). */
+static int svg_local_frame(const char *svg, double *ox, double *oy, int *s)
+{
+    const char *p = strstr(svg, "the path's coordinates are (x - ");
+    if (!p)
+        return 0;
+    int s2;
+    assert_int_equal(
+        sscanf(p, "the path's coordinates are (x - %lf) 2^%d and (y - %lf) 2^%d", ox, s, oy, &s2),
+        4);
+    assert_int_equal(*s, s2);
+    return 1;
+}
+
 static void test_svg_order1_exact(void **state)
 {
     (void)state;
@@ -481,9 +497,14 @@ static void test_svg_large_offset(void **state)
     tc_free(&r);
     char *text = tc_read(svg, NULL);
     size_t cnt;
-    int z;
-    double *v = svg_path(text, &cnt, &z);
+    int z, fs;
+    double *v = svg_path(text, &cnt, &z), fx, fy;
+    /* Offsets of 1e13 times the size: the path is in a stated local frame,
+     * mapped back here (exactly: the frame's steps are powers of 2). */
+    assert_true(svg_local_frame(text, &fx, &fy, &fs));
     free(text);
+    for (size_t i = 0; i < cnt; i++)
+        v[i] = (double)((long double)(i % 2 ? fy : fx) + ldexpl(v[i], -fs));
     assert_int_equal((cnt - 2) % 6, 0);
     size_t pieces = (cnt - 2) / 6;
     assert_true(pieces >= n - 1);
@@ -530,7 +551,10 @@ static void test_svg_large_offset(void **state)
     tc_free(&r);
     text = tc_read(fsvg, NULL);
     double *fv = svg_path(text, &cnt, &z);
+    assert_true(svg_local_frame(text, &fx, &fy, &fs));
     free(text);
+    for (size_t i = 0; i < cnt; i++)
+        fv[i] = (double)((long double)(i % 2 ? fy : fx) + ldexpl(fv[i], -fs));
     /* Every piece's end is a point of the graph: y(x) at the end's x. */
     char *at = malloc(cnt * 16 + 1);
     assert_non_null(at);
@@ -560,6 +584,61 @@ static void test_svg_large_offset(void **state)
     tc_table_free(&dense);
     free(v);
     free(p);
+}
+
+/* Curves of 1e300 and 1e-3: librsvg drew nothing for either (numbers
+ * beyond single precision; a viewBox narrower than 1/256). The viewBox is
+ * now about 1000 wide; the 1e-3 curve keeps its own coordinates under the
+ * group's transform, the 1e300 one is written in a stated frame. */
+static void test_svg_frames(void **state)
+{
+    (void)state;
+    size_t n = 15;
+    const double scales[2] = {1e300, 1e-3};
+    for (int k = 0; k < 2; k++) {
+        double *p = loop_points(n, 2, 1);
+        for (size_t i = 0; i < 2 * n; i++)
+            p[i] *= scales[k];
+        const char *in = write_csv(k ? "milli.csv" : "huge300.csv", n, 2, p);
+        const char *svg = tc_path("frame.svg");
+        for (int order = 1; order <= 2; order++) {
+            tc_result r;
+            TC_RUN(&r, "export", "-q", "--closed", "--order", order == 1 ? "1" : "2", "-o", svg,
+                   in);
+            assert_int_equal(r.status, 0);
+            tc_free(&r);
+            char *text = tc_read(svg, NULL);
+            const char *vb = strstr(text, "viewBox=\"");
+            assert_non_null(vb);
+            double box[4];
+            assert_int_equal(
+                sscanf(vb, "viewBox=\"%lf %lf %lf %lf", box, box + 1, box + 2, box + 3), 4);
+            assert_true(box[2] > 400 && box[2] < 2100 && box[3] > 400 && box[3] < 2100);
+            size_t cnt;
+            int z, fs = 0;
+            double fx = 0, fy = 0, *v = svg_path(text, &cnt, &z);
+            int local = svg_local_frame(text, &fx, &fy, &fs);
+            assert_int_equal(local, k == 0);
+            if (!local)
+                assert_non_null(strstr(text, "<g transform=\"matrix("));
+            free(text);
+            double worst = 0;
+            for (size_t i = 0; i < cnt; i++) {
+                if (local) {
+                    assert_true(fabs(v[i]) < 1e4);
+                    v[i] = (i % 2 ? fy : fx) + ldexp(v[i], -fs);
+                }
+                worst = fmax(worst, fabs(v[i]));
+            }
+            /* The path starts at the first point and stays in the curve's
+             * range. */
+            assert_true(fabs(v[0] - p[0]) <= 1e-15 * scales[k]);
+            assert_true(fabs(v[1] - p[1]) <= 1e-15 * scales[k]);
+            assert_true(worst < 3 * scales[k]);
+            free(v);
+        }
+        free(p);
+    }
 }
 
 /* Tiny coordinates overflow the high derivatives (D^K grows as
@@ -859,6 +938,7 @@ int main(void)
         cmocka_unit_test(test_svg_order1_exact),
         cmocka_unit_test(test_svg_order2_tolerance),
         cmocka_unit_test(test_svg_large_offset),
+        cmocka_unit_test(test_svg_frames),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_tiny_overflow_message),
         cmocka_unit_test(test_sample_extrapolate),

@@ -233,12 +233,20 @@ static int plane_eval(const l1s_curve *cv, int functional, size_t count, const d
     return 1;
 }
 
-static void svg_point(cli_out *o, const char *cmd, const double *p)
+/* Where the path's numbers are: the curve's own coordinates, or (local)
+ * (x - ox) 2^s, (y - oy) 2^s when viewers could not draw those. */
+typedef struct svg_frame {
+    int local;
+    double ox, oy;
+    int s;
+} svg_frame;
+
+static void svg_point(cli_out *o, const svg_frame *f, const char *cmd, const double *p)
 {
     cli_out_str(o, cmd);
-    put_num(o, p[0]);
+    put_num(o, f->local ? ldexp(p[0] - f->ox, f->s) : p[0]);
     cli_out_write(o, " ", 1);
-    put_num(o, p[1]);
+    put_num(o, f->local ? ldexp(p[1] - f->oy, f->s) : p[1]);
 }
 
 /* The 4 control points of cubic segment seg (order 1) into c (4 x 2). */
@@ -292,14 +300,37 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
      * their largest value (x near 1e17: steps of 16), so no cubic can be
      * closer than that to the curve: the check discounts it per axis. */
     const double slack[2] = {8 * DBL_EPSILON * big[0], 8 * DBL_EPSILON * big[1]};
-    double margin = 0.02 * diag;
+    /* The viewBox is the drawing in a frame of size about 1000, (x - ox)
+     * 2^s, (y - oy) 2^s with (ox, oy) its lower left corner: librsvg draws
+     * nothing in a viewBox narrower than 1/256, and viewers work in single
+     * precision or near it. The path keeps the curve's own coordinates,
+     * mapped by the group's transform (y up), unless even that cannot be
+     * drawn (beyond 1e30, below 1e-30, or offsets of 2^20 times the size:
+     * librsvg drew nothing at 1e38, 1e-30 or 1e10 times): then the path is
+     * in the frame itself, stated in a comment. */
+    int e2 = 0;
+    if (isfinite(w) && isfinite(h) && hypot(w, h) > 0 && isfinite(hypot(w, h)))
+        (void)frexp(diag, &e2);
+    else
+        e2 = 10;
+    double bigxy = fmax(big[0], big[1]);
+    svg_frame fr = {bigxy > 1e30 || diag < 1e-30 || bigxy > 1048576.0 * diag, lo[0], lo[1],
+                    10 - e2};
+    double vw = ldexp(w, fr.s), vh = ldexp(h, fr.s), vdiag = ldexp(diag, fr.s);
+    double margin = 0.02 * vdiag;
     int order = l1s_curve_order(cv);
     cli_out_str(o, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     cli_out_printf(o,
                    "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"%.17g %.17g %.17g %.17g\" "
                    "width=\"800\" height=\"%.0f\">\n",
-                   lo[0] - margin, -hi[1] - margin, w + 2 * margin, h + 2 * margin,
-                   fmin(8000.0, fmax(1.0, 800.0 * (h + 2 * margin) / (w + 2 * margin))));
+                   -margin, -vh - margin, vw + 2 * margin, vh + 2 * margin,
+                   fmin(8000.0, fmax(1.0, 800.0 * (vh + 2 * margin) / (vw + 2 * margin))));
+    if (fr.local)
+        cli_out_printf(o,
+                       "<!-- l1spline export: the path's coordinates are (x - %.17g) 2^%d and "
+                       "(y - %.17g) 2^%d: the curve's own are beyond what SVG viewers draw "
+                       "(single precision) -->\n",
+                       fr.ox, fr.s, fr.oy, fr.s);
     if (order == 1)
         cli_out_str(o, "<!-- l1spline export: order 1, the cubic segments as exact cubic Bezier "
                        "curves; y up (the group flips it) -->\n");
@@ -312,10 +343,16 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                        "8 ulps of each coordinate's largest value: their rounding); y up (the "
                        "group flips it) -->\n",
                        order, 2 * order + 1, tol, SVG_CHECKS);
-    cli_out_printf(o,
-                   "<g transform=\"scale(1,-1)\">\n<path fill=\"none\" stroke=\"black\" "
-                   "stroke-width=\"%.6g\" d=\"",
-                   0.002 * diag);
+    if (fr.local) {
+        cli_out_str(o, "<g transform=\"scale(1,-1)\">\n");
+    } else {
+        /* X = 2^s x - 2^s ox, Y = -2^s y + 2^s oy: exact products. */
+        double k = ldexp(1.0, fr.s);
+        cli_out_printf(o, "<g transform=\"matrix(%.17g 0 0 %.17g %.17g %.17g)\">\n", k, -k,
+                       -ldexp(fr.ox, fr.s) + 0.0, ldexp(fr.oy, fr.s) + 0.0);
+    }
+    cli_out_printf(o, "<path fill=\"none\" stroke=\"black\" stroke-width=\"%.6g\" d=\"",
+                   0.002 * (fr.local ? vdiag : diag));
     size_t nseg = l1s_curve_closed(cv) ? l1s_curve_knots(cv) : l1s_curve_knots(cv) - 1;
     const double *u = l1s_curve_params(cv);
     size_t count = 0;
@@ -328,10 +365,10 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                 break;
             }
             if (s == 0)
-                svg_point(o, "M", c);
-            svg_point(o, " C", c + 2);
-            svg_point(o, " ", c + 4);
-            svg_point(o, " ", c + 6);
+                svg_point(o, &fr, "M", c);
+            svg_point(o, &fr, " C", c + 2);
+            svg_point(o, &fr, " ", c + 4);
+            svg_point(o, &fr, " ", c + 6);
             count++;
         }
     } else {
@@ -397,10 +434,10 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                             c[4 + q] = pt[2 * i1 + (size_t)q];
                         }
                         if (s == 0 && j == 0)
-                            svg_point(o, "M", pt);
-                        svg_point(o, " C", c);
-                        svg_point(o, " ", c + 2);
-                        svg_point(o, " ", c + 4);
+                            svg_point(o, &fr, "M", pt);
+                        svg_point(o, &fr, " C", c);
+                        svg_point(o, &fr, " ", c + 2);
+                        svg_point(o, &fr, " ", c + 4);
                         count++;
                     }
                     break;
