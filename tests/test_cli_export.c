@@ -326,6 +326,22 @@ static double *svg_path(const char *svg, size_t *count, int *closed)
     return v;
 }
 
+/* The local frame an SVG states for curves viewers could not draw, "(x -
+ * OX) 2^S and (y - OY) 2^S": 1 and the frame, or 0 (the curve's own
+ * coordinates). */
+static int svg_local_frame(const char *svg, double *ox, double *oy, int *s)
+{
+    const char *p = strstr(svg, "the path's coordinates are (x - ");
+    if (!p)
+        return 0;
+    int s2;
+    assert_int_equal(
+        sscanf(p, "the path's coordinates are (x - %lf) 2^%d and (y - %lf) 2^%d", ox, s, oy, &s2),
+        4);
+    assert_int_equal(*s, s2);
+    return 1;
+}
+
 static void test_svg_order1_exact(void **state)
 {
     (void)state;
@@ -452,6 +468,199 @@ static void test_svg_order2_tolerance(void **state)
     assert_true(worst <= 1e-4 + 2e-4);
     tc_table_free(&dense);
     free(v);
+    free(p);
+}
+
+/* Coordinates near 1e17 (steps of 16 between doubles): no cubic can be
+ * closer to the curve than that rounding, so the SVG check discounts it
+ * (with the default tolerance, 1e-6 of the drawing's size, every segment
+ * failed with "needs more than 4096 cubic pieces"); the path stays within
+ * a few such steps of the curve, whatever the tolerance. */
+static void test_svg_large_offset(void **state)
+{
+    (void)state;
+    size_t n = 15;
+    double *p = loop_points(n, 2, 0);
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] = 1e17 + 4096.0 * p[i];
+    const char *in = write_csv("far.csv", n, 2, p);
+    const char *svg = tc_path("far.svg");
+    tc_result r;
+    TC_RUN(&r, "export", "--order", "2", "-o", svg, in);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "cubic pieces within"));
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--order", "2", "--count", "100001", in);
+    assert_int_equal(r.status, 0);
+    tc_table dense;
+    tc_parse_csv(r.out, &dense);
+    tc_free(&r);
+    char *text = tc_read(svg, NULL);
+    size_t cnt;
+    int z, fs;
+    double *v = svg_path(text, &cnt, &z), fx, fy;
+    /* Offsets of 1e13 times the size: the path is in a stated local frame,
+     * mapped back here (exactly: the frame's steps are powers of 2). */
+    assert_true(svg_local_frame(text, &fx, &fy, &fs));
+    free(text);
+    for (size_t i = 0; i < cnt; i++)
+        v[i] = (double)((long double)(i % 2 ? fy : fx) + ldexpl(v[i], -fs));
+    assert_int_equal((cnt - 2) % 6, 0);
+    size_t pieces = (cnt - 2) / 6;
+    assert_true(pieces >= n - 1);
+    /* In long double relative to 1e17: the Bernstein sums are exact
+     * enough there, so what is measured is the path's own error. */
+    long double worst = 0;
+    for (size_t s = 0; s < pieces; s++) {
+        const double *b = v + 6 * s;
+        for (int q = 1; q <= 3; q++) {
+            long double x = q / 4.0L, y = 1 - x, pt[2];
+            for (int c = 0; c < 2; c++)
+                pt[c] = y * y * y * ((long double)b[c] - 1e17L) +
+                        3 * y * y * x * ((long double)b[2 + c] - 1e17L) +
+                        3 * y * x * x * ((long double)b[4 + c] - 1e17L) +
+                        x * x * x * ((long double)b[6 + c] - 1e17L);
+            long double best = INFINITY;
+            for (size_t k = 0; k < dense.rows; k++) {
+                long double dx = ((long double)dense.v[k * 3 + 1] - 1e17L) - pt[0];
+                long double dy = ((long double)dense.v[k * 3 + 2] - 1e17L) - pt[1];
+                long double dd = dx * dx + dy * dy;
+                best = dd < best ? dd : best;
+            }
+            worst = sqrtl(best) > worst ? sqrtl(best) : worst;
+        }
+    }
+    /* Samples about 1 apart (length 7e4); doubles here 16 apart. */
+    assert_true(worst <= 4 * 16 + 1);
+    TC_RUN(&r, "export", "--order", "2", "--svg-tolerance", "1e-9", "-o", tc_path("far1.svg"), in);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    assert_int_not_equal(tc_xml_ok(tc_path("far1.svg")), 0);
+    /* A functional fit with x near 1e17: its parameter is x, so the
+     * pieces' parameters round to steps of 16 too (the check compared the
+     * cubic at l / 8 of a piece with the curve at the rounded parameter). */
+    char fun[40 * 64];
+    size_t len = 0;
+    for (int i = 0; i < 40; i++)
+        len += (size_t)snprintf(fun + len, sizeof fun - len, "%.17g,%.17g\n", 1e17 + 64.0 * i,
+                                sin(i / 3.0));
+    const char *fin = tc_write_text("farfun.csv", fun);
+    const char *fsvg = tc_path("farfun.svg");
+    TC_RUN(&r, "export", "--functional", "--order", "2", "-o", fsvg, fin);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    text = tc_read(fsvg, NULL);
+    double *fv = svg_path(text, &cnt, &z);
+    assert_true(svg_local_frame(text, &fx, &fy, &fs));
+    free(text);
+    for (size_t i = 0; i < cnt; i++)
+        fv[i] = (double)((long double)(i % 2 ? fy : fx) + ldexpl(fv[i], -fs));
+    /* Every piece's end is a point of the graph: y(x) at the end's x. */
+    char *at = malloc(cnt * 16 + 1);
+    assert_non_null(at);
+    size_t alen = 0, ends = 0;
+    for (size_t k = 0; k + 1 < cnt; k += k == 0 ? 2 : 6) {
+        size_t e = k == 0 ? 0 : k + 4;
+        if (e + 1 >= cnt)
+            break;
+        alen += (size_t)snprintf(at + alen, cnt * 16 + 1 - alen, "%.17g\n", fv[e]);
+        ends++;
+    }
+    (void)alen;
+    const char *atf = tc_write_text("farfun_at.txt", at);
+    free(at);
+    TC_RUN(&r, "sample", "--functional", "--order", "2", "--at", atf, fin);
+    assert_int_equal(r.status, 0);
+    tc_table ys;
+    tc_parse_csv(r.out, &ys);
+    tc_free(&r);
+    assert_int_equal(ys.rows, ends);
+    for (size_t k = 0, j = 0; j < ends; k += k == 0 ? 2 : 6, j++) {
+        size_t e = k == 0 ? 0 : k + 4;
+        assert_true(fabs(fv[e + 1] - ys.v[j * 2 + 1]) <= 1e-12);
+    }
+    tc_table_free(&ys);
+    free(fv);
+    tc_table_free(&dense);
+    free(v);
+    free(p);
+}
+
+/* Curves of 1e300 and 1e-3: librsvg drew nothing for either (numbers
+ * beyond single precision; a viewBox narrower than 1/256). The viewBox is
+ * now about 1000 wide; the 1e-3 curve keeps its own coordinates under the
+ * group's transform, the 1e300 one is written in a stated frame. */
+static void test_svg_frames(void **state)
+{
+    (void)state;
+    size_t n = 15;
+    const double scales[2] = {1e300, 1e-3};
+    for (int k = 0; k < 2; k++) {
+        double *p = loop_points(n, 2, 1);
+        for (size_t i = 0; i < 2 * n; i++)
+            p[i] *= scales[k];
+        const char *in = write_csv(k ? "milli.csv" : "huge300.csv", n, 2, p);
+        const char *svg = tc_path("frame.svg");
+        for (int order = 1; order <= 2; order++) {
+            tc_result r;
+            TC_RUN(&r, "export", "-q", "--closed", "--order", order == 1 ? "1" : "2", "-o", svg,
+                   in);
+            assert_int_equal(r.status, 0);
+            tc_free(&r);
+            char *text = tc_read(svg, NULL);
+            const char *vb = strstr(text, "viewBox=\"");
+            assert_non_null(vb);
+            double box[4];
+            assert_int_equal(
+                sscanf(vb, "viewBox=\"%lf %lf %lf %lf", box, box + 1, box + 2, box + 3), 4);
+            assert_true(box[2] > 400 && box[2] < 2100 && box[3] > 400 && box[3] < 2100);
+            size_t cnt;
+            int z, fs = 0;
+            double fx = 0, fy = 0, *v = svg_path(text, &cnt, &z);
+            int local = svg_local_frame(text, &fx, &fy, &fs);
+            assert_int_equal(local, k == 0);
+            if (!local)
+                assert_non_null(strstr(text, "<g transform=\"matrix("));
+            free(text);
+            double worst = 0;
+            for (size_t i = 0; i < cnt; i++) {
+                if (local) {
+                    assert_true(fabs(v[i]) < 1e4);
+                    v[i] = (i % 2 ? fy : fx) + ldexp(v[i], -fs);
+                }
+                worst = fmax(worst, fabs(v[i]));
+            }
+            /* The path starts at the first point and stays in the curve's
+             * range. */
+            assert_true(fabs(v[0] - p[0]) <= 1e-15 * scales[k]);
+            assert_true(fabs(v[1] - p[1]) <= 1e-15 * scales[k]);
+            assert_true(worst < 3 * scales[k]);
+            free(v);
+        }
+        free(p);
+    }
+}
+
+/* Tiny coordinates overflow the high derivatives (D^K grows as
+ * 1/step^(K-1)): the message said only "the coordinates are too large". */
+static void test_tiny_overflow_message(void **state)
+{
+    (void)state;
+    size_t n = 12;
+    double *p = loop_points(n, 2, 0);
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] *= 1e-300;
+    const char *in = write_csv("tiny.csv", n, 2, p);
+    tc_result r;
+    TC_RUN(&r, "export", "--order", "2", "-o", tc_path("tiny2.json"), in);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    TC_RUN(&r, "export", "--order", "5", "-o", tc_path("tiny5.json"), in);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "the fit overflows here"));
+    assert_non_null(strstr(r.err, "or the steps between points too small"));
+    tc_free(&r);
+    assert_false(tc_exists(tc_path("tiny5.json")));
     free(p);
 }
 
@@ -679,8 +888,45 @@ static void test_measure(void **state)
     TC_RUN(&r, "measure", "--from", "-1", in);
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "not inside the curve's domain"));
+    /* The message names the domain's end (it named --from's value). */
+    const char *dom = strstr(r.err, "domain [0, ");
+    assert_non_null(dom);
+    double said = strtod(dom + strlen("domain [0, "), NULL);
+    tc_free(&r);
+    TC_RUN(&r, "measure", in);
+    assert_int_equal(r.status, 0);
+    assert_true(said == measure_value(r.out, "end"));
     tc_free(&r);
     tc_table_free(&dense);
+    free(p);
+}
+
+/* Integrals beyond the range of double: a one-line error and exit 2, no
+ * output (measure printed integral_x,nan). */
+static void test_measure_overflow(void **state)
+{
+    (void)state;
+    size_t n = 12;
+    double *p = loop_points(n, 2, 0);
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] *= 1e300;
+    const char *in = write_csv("huge.csv", n, 2, p);
+    const char *out = tc_path("huge.txt");
+    tc_result r;
+    TC_RUN(&r, "measure", "-o", out, in);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "measure: the integral exceeds the range of double"));
+    assert_null(strstr(r.err, "nan"));
+    tc_free(&r);
+    assert_false(tc_exists(out));
+    /* The same points at 1e150 measure fine. */
+    for (size_t i = 0; i < 2 * n; i++)
+        p[i] *= 1e-150;
+    in = write_csv("big.csv", n, 2, p);
+    TC_RUN(&r, "measure", in);
+    assert_int_equal(r.status, 0);
+    assert_true(isfinite(measure_value(r.out, "integral_x")));
+    tc_free(&r);
     free(p);
 }
 
@@ -691,10 +937,14 @@ int main(void)
         cmocka_unit_test(test_functional_graph),
         cmocka_unit_test(test_svg_order1_exact),
         cmocka_unit_test(test_svg_order2_tolerance),
+        cmocka_unit_test(test_svg_large_offset),
+        cmocka_unit_test(test_svg_frames),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_tiny_overflow_message),
         cmocka_unit_test(test_sample_extrapolate),
         cmocka_unit_test(test_cut),
         cmocka_unit_test(test_measure),
+        cmocka_unit_test(test_measure_overflow),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }

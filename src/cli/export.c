@@ -3,6 +3,7 @@
  * l1spline export's writers (export.h). Every number is written with 17
  * significant digits, so a reader gets the doubles back exactly.
  */
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -232,12 +233,20 @@ static int plane_eval(const l1s_curve *cv, int functional, size_t count, const d
     return 1;
 }
 
-static void svg_point(cli_out *o, const char *cmd, const double *p)
+/* Where the path's numbers are: the curve's own coordinates, or (local)
+ * (x - ox) 2^s, (y - oy) 2^s when viewers could not draw those. */
+typedef struct svg_frame {
+    int local;
+    double ox, oy;
+    int s;
+} svg_frame;
+
+static void svg_point(cli_out *o, const svg_frame *f, const char *cmd, const double *p)
 {
     cli_out_str(o, cmd);
-    put_num(o, p[0]);
+    put_num(o, f->local ? ldexp(p[0] - f->ox, f->s) : p[0]);
     cli_out_write(o, " ", 1);
-    put_num(o, p[1]);
+    put_num(o, f->local ? ldexp(p[1] - f->oy, f->s) : p[1]);
 }
 
 /* The 4 control points of cubic segment seg (order 1) into c (4 x 2). */
@@ -273,12 +282,13 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                   b->dim);
         return CLI_INPUT;
     }
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, big[2] = {0, 0};
     for (size_t i = 0; i < b->nctrl; i++)
         for (int c = 0; c < 2; c++) {
             double v = b->ctrl[i * 2 + (size_t)c];
             lo[c] = v < lo[c] ? v : lo[c];
             hi[c] = v > hi[c] ? v : hi[c];
+            big[c] = fabs(v) > big[c] ? fabs(v) : big[c];
         }
     double w = hi[0] - lo[0], h = hi[1] - lo[1], diag = hypot(w, h);
     if (!(diag > 0) || !isfinite(diag))
@@ -286,14 +296,41 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
     if (!(tol > 0))
         tol = 1e-6 * diag;
     *tol_used = tol;
-    double margin = 0.02 * diag;
+    /* The coordinates are rounded to a few units in the last place of
+     * their largest value (x near 1e17: steps of 16), so no cubic can be
+     * closer than that to the curve: the check discounts it per axis. */
+    const double slack[2] = {8 * DBL_EPSILON * big[0], 8 * DBL_EPSILON * big[1]};
+    /* The viewBox is the drawing in a frame of size about 1000, (x - ox)
+     * 2^s, (y - oy) 2^s with (ox, oy) its lower left corner: librsvg draws
+     * nothing in a viewBox narrower than 1/256, and viewers work in single
+     * precision or near it. The path keeps the curve's own coordinates,
+     * mapped by the group's transform (y up), unless even that cannot be
+     * drawn (beyond 1e30, below 1e-30, or offsets of 2^20 times the size:
+     * librsvg drew nothing at 1e38, 1e-30 or 1e10 times): then the path is
+     * in the frame itself, stated in a comment. */
+    int e2 = 0;
+    if (isfinite(w) && isfinite(h) && hypot(w, h) > 0 && isfinite(hypot(w, h)))
+        (void)frexp(diag, &e2);
+    else
+        e2 = 10;
+    double bigxy = fmax(big[0], big[1]);
+    svg_frame fr = {bigxy > 1e30 || diag < 1e-30 || bigxy > 1048576.0 * diag, lo[0], lo[1],
+                    10 - e2};
+    double vw = ldexp(w, fr.s), vh = ldexp(h, fr.s), vdiag = ldexp(diag, fr.s);
+    double margin = 0.02 * vdiag;
     int order = l1s_curve_order(cv);
     cli_out_str(o, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     cli_out_printf(o,
                    "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"%.17g %.17g %.17g %.17g\" "
                    "width=\"800\" height=\"%.0f\">\n",
-                   lo[0] - margin, -hi[1] - margin, w + 2 * margin, h + 2 * margin,
-                   fmin(8000.0, fmax(1.0, 800.0 * (h + 2 * margin) / (w + 2 * margin))));
+                   -margin, -vh - margin, vw + 2 * margin, vh + 2 * margin,
+                   fmin(8000.0, fmax(1.0, 800.0 * (vh + 2 * margin) / (vw + 2 * margin))));
+    if (fr.local)
+        cli_out_printf(o,
+                       "<!-- l1spline export: the path's coordinates are (x - %.17g) 2^%d and "
+                       "(y - %.17g) 2^%d: the curve's own are beyond what SVG viewers draw "
+                       "(single precision) -->\n",
+                       fr.ox, fr.s, fr.oy, fr.s);
     if (order == 1)
         cli_out_str(o, "<!-- l1spline export: order 1, the cubic segments as exact cubic Bezier "
                        "curves; y up (the group flips it) -->\n");
@@ -302,13 +339,20 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                        "<!-- l1spline export: order %d (degree %d) drawn as cubic pieces: each "
                        "segment split into 2^k equal parameter pieces, each the cubic with the "
                        "curve's position and tangent at its ends, k the least for which the "
-                       "cubics are within %.3g of the curve at %d points of every piece; y up "
-                       "(the group flips it) -->\n",
+                       "cubics are within %.3g of the curve at %d points of every piece (beyond "
+                       "8 ulps of each coordinate's largest value: their rounding); y up (the "
+                       "group flips it) -->\n",
                        order, 2 * order + 1, tol, SVG_CHECKS);
-    cli_out_printf(o,
-                   "<g transform=\"scale(1,-1)\">\n<path fill=\"none\" stroke=\"black\" "
-                   "stroke-width=\"%.6g\" d=\"",
-                   0.002 * diag);
+    if (fr.local) {
+        cli_out_str(o, "<g transform=\"scale(1,-1)\">\n");
+    } else {
+        /* X = 2^s x - 2^s ox, Y = -2^s y + 2^s oy: exact products. */
+        double k = ldexp(1.0, fr.s);
+        cli_out_printf(o, "<g transform=\"matrix(%.17g 0 0 %.17g %.17g %.17g)\">\n", k, -k,
+                       -ldexp(fr.ox, fr.s) + 0.0, ldexp(fr.oy, fr.s) + 0.0);
+    }
+    cli_out_printf(o, "<path fill=\"none\" stroke=\"black\" stroke-width=\"%.6g\" d=\"",
+                   0.002 * (fr.local ? vdiag : diag));
     size_t nseg = l1s_curve_closed(cv) ? l1s_curve_knots(cv) : l1s_curve_knots(cv) - 1;
     const double *u = l1s_curve_params(cv);
     size_t count = 0;
@@ -321,10 +365,10 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                 break;
             }
             if (s == 0)
-                svg_point(o, "M", c);
-            svg_point(o, " C", c + 2);
-            svg_point(o, " ", c + 4);
-            svg_point(o, " ", c + 6);
+                svg_point(o, &fr, "M", c);
+            svg_point(o, &fr, " C", c + 2);
+            svg_point(o, &fr, " ", c + 4);
+            svg_point(o, &fr, " ", c + 6);
             count++;
         }
     } else {
@@ -349,20 +393,27 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                 double worst = 0;
                 for (size_t j = 0; j < m; j++) {
                     size_t i0 = j * per, i1 = i0 + per;
+                    /* The cubic relative to its first point (c[0..1] = 0): no
+                     * rounding of products of large coordinates. */
                     double hh = t[i1] - t[i0], c[8];
                     for (int q = 0; q < 2; q++) {
-                        c[q] = pt[2 * i0 + (size_t)q];
-                        c[2 + q] = pt[2 * i0 + (size_t)q] + hh / 3 * tg[2 * i0 + (size_t)q];
-                        c[4 + q] = pt[2 * i1 + (size_t)q] - hh / 3 * tg[2 * i1 + (size_t)q];
-                        c[6 + q] = pt[2 * i1 + (size_t)q];
+                        double p0 = pt[2 * i0 + (size_t)q];
+                        c[q] = 0;
+                        c[2 + q] = (p0 + hh / 3 * tg[2 * i0 + (size_t)q]) - p0;
+                        c[4 + q] = (pt[2 * i1 + (size_t)q] - hh / 3 * tg[2 * i1 + (size_t)q]) - p0;
+                        c[6 + q] = pt[2 * i1 + (size_t)q] - p0;
                     }
                     for (size_t l = 1; l < per; l++) {
-                        double v = (double)l / (double)per, r = 1 - v, dx = 0, dy = 0;
-                        double b0 = r * r * r, b1 = 3 * r * r * v, b2 = 3 * r * v * v,
-                               b3 = v * v * v;
-                        dx = b0 * c[0] + b1 * c[2] + b2 * c[4] + b3 * c[6] - pt[2 * (i0 + l)];
-                        dy = b0 * c[1] + b1 * c[3] + b2 * c[5] + b3 * c[7] - pt[2 * (i0 + l) + 1];
-                        double dist = hypot(dx, dy);
+                        /* At the check point's own parameter: with t near 1e17
+                         * the grid rounds to steps of 16. */
+                        double v = hh > 0 ? (t[i0 + l] - t[i0]) / hh : 0.0, r = 1 - v;
+                        double dx = 0, dy = 0;
+                        double b1 = 3 * r * r * v, b2 = 3 * r * v * v, b3 = v * v * v;
+                        dx = b1 * c[2] + b2 * c[4] + b3 * c[6] - (pt[2 * (i0 + l)] - pt[2 * i0]);
+                        dy = b1 * c[3] + b2 * c[5] + b3 * c[7] -
+                             (pt[2 * (i0 + l) + 1] - pt[2 * i0 + 1]);
+                        double dist =
+                            hypot(fmax(fabs(dx) - slack[0], 0.0), fmax(fabs(dy) - slack[1], 0.0));
                         worst = dist > worst ? dist : worst;
                     }
                 }
@@ -383,10 +434,10 @@ int cli_export_svg(cli_out *o, const l1s_curve *cv, int functional, const cli_bs
                             c[4 + q] = pt[2 * i1 + (size_t)q];
                         }
                         if (s == 0 && j == 0)
-                            svg_point(o, "M", pt);
-                        svg_point(o, " C", c);
-                        svg_point(o, " ", c + 2);
-                        svg_point(o, " ", c + 4);
+                            svg_point(o, &fr, "M", pt);
+                        svg_point(o, &fr, " C", c);
+                        svg_point(o, &fr, " ", c + 2);
+                        svg_point(o, &fr, " ", c + 4);
                         count++;
                     }
                     break;
