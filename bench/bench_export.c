@@ -52,10 +52,10 @@ static int export_once(export_op op, const l1s_curve *c, const char *path)
         double tol;
         switch (op) {
         case EXP_DXF:
-            rc = cli_export_dxf(out, &b);
+            rc = cli_export_dxf(out, &b, 1);
             break;
         case EXP_JSON:
-            rc = cli_export_json(out, &b, 0);
+            rc = cli_export_json(out, &b, 1, 0, 0);
             break;
         case EXP_NPY:
             rc = cli_export_npy(out, &b);

@@ -238,15 +238,27 @@ static void test_usage_errors(void **state)
                   z);
     assert_false(tc_exists(tc_path("z.out.csv"))); /* no half-written output */
     tc_free(&r);
-    /* export, cut and measure fit one curve: the options are refused, not
-     * ignored; a saved fit is one curve too. */
-    TC_RUN(&r, "export", "--corners", "30", "-o", tc_path("u.json"), in);
+    /* export writes the pieces as DXF or JSON (tests/test_export_dxf.py),
+     * not as one SVG path or .npy vector; cut and measure fit one curve:
+     * the options are refused, not ignored; a saved fit is one curve too. */
+    TC_RUN(&r, "export", "--corners", "30", "-o", tc_path("u.svg"), in);
     assert_int_equal(r.status, 2);
     tc_expect_err(&r,
-                  "export: --corners and --gaps are for fit, sample and plot; export fits one "
+                  "export: --corners and --gaps write .dxf (a SPLINE entity a piece) or .json (a "
+                  "list of pieces), not .svg%s",
+                  "");
+    assert_false(tc_exists(tc_path("u.svg")));
+    tc_free(&r);
+    TC_RUN(&r, "export", "-q", "--corners", "30", "-o", tc_path("u.json"), in);
+    assert_int_equal(r.status, 0);
+    assert_true(tc_exists(tc_path("u.json")));
+    tc_free(&r);
+    TC_RUN(&r, "cut", "--corners", "30", "--coord", "x", "--value", "1", in);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r,
+                  "cut: --corners and --gaps are for fit, sample, plot and export; cut fits one "
                   "curve%s",
                   "");
-    assert_false(tc_exists(tc_path("u.json")));
     tc_free(&r);
     TC_RUN(&r, "measure", "--gaps", "nan", in);
     assert_int_equal(r.status, 2);

@@ -4,9 +4,13 @@
 SPLINE entity evaluated by ezdxf's own B-spline code must equal `l1spline
 sample` at the same parameters to 1e-12 of the curve's size, for 2-D and
 3-D curves, orders 1 to 4, 8 and 16 (degree 3 to 33), open and closed; the document
-passes ezdxf's audit. Exit 77 (ctest: skipped) when ezdxf is missing.
+passes ezdxf's audit. With --corners (and --gaps) the file holds one SPLINE a
+piece, each equal to `sample --corners` of its piece and straight along the
+straight sides of a polygon; the JSON export of the cut lists the same
+pieces. Exit 77 (ctest: skipped) when ezdxf is missing.
 
 Usage: test_export_dxf.py L1SPLINE_BINARY"""
+import json
 import math
 import os
 import subprocess
@@ -81,6 +85,69 @@ def check(tmp, d, order, closed):
     return worst / scale
 
 
+def check_pieces(tmp, order, closed):
+    """A jittered-free polygon with a NaN dropout: one SPLINE entity a piece,
+    each piece's curve that of `sample` with the same cut, and every side
+    straight (the corners kept sharp)."""
+    corners = [(0.0, 0.0), (3.0, 0.0), (3.0, 2.0), (1.0, 3.5), (0.0, 2.0)]
+    pts = []
+    for k in range(len(corners)):
+        a, b = corners[k], corners[(k + 1) % len(corners)]
+        for j in range(7):
+            f = j / 7
+            pts.append((a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f))
+    if not closed:
+        pts.append(corners[0])
+        pts.insert(17, (math.nan, math.nan))  # a dropout inside the third side
+    inp = os.path.join(tmp, "poly.csv")
+    with open(inp, "w") as f:
+        f.write("x,y\n")
+        for p in pts:
+            f.write(",".join(repr(v) for v in p) + "\n")
+    cut = ["--order", str(order), "--corners", "30"] + (["--closed"] if closed else ["--gaps", "nan"])
+    dxf = os.path.join(tmp, "poly.dxf")
+    run(["export", "-q", "-o", dxf] + cut + [inp])
+    doc = ezdxf.readfile(dxf)
+    auditor = doc.audit()
+    assert not auditor.errors, [str(e) for e in auditor.errors]
+    splines = [e for e in doc.modelspace() if e.dxftype() == "SPLINE"]
+    want_pieces = 5 if closed else 6  # the dropout splits one side in two
+    assert len(splines) == want_pieces, len(splines)
+    rows = run(["sample", "-q", "--count", "41"] + cut + [inp]).splitlines()
+    assert rows[0] == "u,x,y,piece", rows[0]
+    worst = 0.0
+    for k, sp in enumerate(splines):
+        assert sp.dxf.degree == 2 * order + 1
+        knots = list(sp.knots)
+        tool = sp.construction_tool()
+        mine = [[float(v) for v in r.split(",")] for r in rows[1:] if r.endswith(",%d" % k)]
+        assert len(mine) == 41, (k, len(mine))
+        xs, ys = [], []
+        for t, x, y, _ in mine:
+            # ezdxf evaluates on its knots moved to start at 0 and scaled
+            got = tool.point((t - knots[0]) / (knots[-1] - knots[0]) * tool.max_t)
+            worst = max(worst, abs(got[0] - x), abs(got[1] - y))
+            xs.append(got[0])
+            ys.append(got[1])
+        # a side of the polygon: every point on the line through its ends
+        ax, ay, bx, by = xs[0], ys[0], xs[-1], ys[-1]
+        L = math.hypot(bx - ax, by - ay)
+        off = max(abs((bx - ax) * (y - ay) - (by - ay) * (x - ax)) / L for x, y in zip(xs, ys))
+        assert off <= 1e-12 * 3.5, (k, off)
+    assert worst <= 1e-12 * 3.5, worst
+    # the JSON of the same cut: the same pieces, knots and control points
+    js = os.path.join(tmp, "poly.json")
+    run(["export", "-q", "-o", js] + cut + [inp])
+    with open(js) as f:
+        doc = json.load(f)
+    assert doc["format"] == "l1spline-bspline-pieces", doc["format"]
+    assert len(doc["pieces"]) == len(splines)
+    for piece, sp in zip(doc["pieces"], splines):
+        assert piece["knots"] == list(sp.knots)
+        assert [p[:2] for p in piece["control_points"]] == [list(p)[:2] for p in sp.control_points]
+    return len(splines)
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         n = 0
@@ -91,6 +158,12 @@ def main():
                     n += 1
                     print("d=%d K=%d closed=%d: largest difference %.2e of the size"
                           % (d, order, closed, rel))
+        for order in (1, 2, 3):
+            for closed in (False, True):
+                pieces = check_pieces(tmp, order, closed)
+                n += 1
+                print("pieces K=%d closed=%d: %d SPLINE entities, each its piece, straight"
+                      % (order, closed, pieces))
         print("ok: %d DXF files read back by ezdxf %s" % (n, ezdxf.__version__))
 
 

@@ -6,11 +6,13 @@
  */
 #define _POSIX_C_SOURCE 200809L /* strcasecmp */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
 #include "cli.h"
 #include "export.h"
+#include "pieces.h"
 
 /* The format of o: --export-format, else OUT's extension. */
 static int export_format(const cli_opts *o)
@@ -39,8 +41,47 @@ static int export_format(const cli_opts *o)
     return CLI_EXPORT_AUTO;
 }
 
+/* --corners, --gaps: every piece's B-spline, in order, into one DXF file
+ * (a SPLINE entity a piece) or one JSON object (a list of pieces). */
+static int write_pieces(const cli_opts *o, int fmt, cli_out *out, cli_data *dt, cli_progress *prog)
+{
+    if (fmt != CLI_EXPORT_DXF && fmt != CLI_EXPORT_JSON) {
+        cli_error("export: --corners and --gaps write .dxf (a SPLINE entity a piece) or .json "
+                  "(a list of pieces), not %s",
+                  fmt == CLI_EXPORT_SVG ? ".svg" : ".npy");
+        return CLI_INPUT;
+    }
+    cli_pieces p;
+    int rc = cli_fit_pieces(o, dt, &p, prog);
+    cli_bspline *b = rc == CLI_OK ? calloc(p.count, sizeof *b) : NULL;
+    if (rc == CLI_OK && !b) {
+        cli_error("out of memory");
+        rc = CLI_INTERNAL;
+    }
+    size_t built = 0;
+    for (; rc == CLI_OK && built < p.count; built++) {
+        l1s_curve *curve = NULL;
+        if ((rc = cli_piece_curve(o, &p, dt, built, &curve)) != CLI_OK)
+            break;
+        rc = cli_bspline_build(curve, o->functional, &b[built]);
+        l1s_curve_free(curve);
+    }
+    if (rc == CLI_OK)
+        rc = fmt == CLI_EXPORT_DXF ? cli_export_dxf(out, b, p.count)
+                                   : cli_export_json(out, b, p.count, o->functional, 1);
+    for (size_t k = 0; b && k < p.count; k++)
+        cli_bspline_free(&b[k]);
+    free(b);
+    if (rc == CLI_OK)
+        cli_pieces_note(o, &p);
+    cli_pieces_free(&p);
+    return rc;
+}
+
 static int write_export(const cli_opts *o, int fmt, cli_out *out, cli_data *dt, cli_progress *prog)
 {
+    if (cli_cuts(o))
+        return write_pieces(o, fmt, out, dt, prog);
     l1s_report rep;
     l1s_curve *curve = NULL;
     int rc = cli_fit_curve(o, dt, &curve, &rep, prog);
@@ -50,10 +91,10 @@ static int write_export(const cli_opts *o, int fmt, cli_out *out, cli_data *dt, 
     if ((rc = cli_bspline_build(curve, o->functional, &b)) == CLI_OK) {
         switch (fmt) {
         case CLI_EXPORT_DXF:
-            rc = cli_export_dxf(out, &b);
+            rc = cli_export_dxf(out, &b, 1);
             break;
         case CLI_EXPORT_JSON:
-            rc = cli_export_json(out, &b, o->functional);
+            rc = cli_export_json(out, &b, 1, o->functional, 0);
             break;
         case CLI_EXPORT_NPY:
             rc = cli_export_npy(out, &b);

@@ -253,8 +253,9 @@ fail:
 int cli_fit_curve(const cli_opts *o, cli_data *dt, l1s_curve **curve, l1s_report *rep,
                   cli_progress *prog)
 {
-    if (cli_cuts(o)) { /* fit, sample and plot take the pieces' path (pieces.h) */
-        cli_error("%s: --corners and --gaps are for fit, sample and plot; %s fits one curve",
+    if (cli_cuts(o)) { /* fit, sample, plot, export take the pieces' path (pieces.h) */
+        cli_error("%s: --corners and --gaps are for fit, sample, plot and export; %s fits one "
+                  "curve",
                   o->command, o->command);
         return CLI_INPUT;
     }

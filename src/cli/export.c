@@ -95,26 +95,13 @@ static void dxf_int(cli_out *o, int code, long v)
     cli_out_printf(o, "%d\n%ld\n", code, v);
 }
 
-int cli_export_dxf(cli_out *o, const cli_bspline *b)
+/* One SPLINE entity of b, with handle `handle` (hexadecimal). */
+static void dxf_spline(cli_out *o, const cli_bspline *b, unsigned handle)
 {
-    if (b->dim != 2 && b->dim != 3) {
-        cli_error("export: DXF holds curves in 2-D or 3-D, this one has %zu coordinates (write "
-                  ".json or .npy instead)",
-                  b->dim);
-        return CLI_INPUT;
-    }
-    dxf_pair(o, 999, "l1spline export: a clamped B-spline (SPLINE entity)");
-    dxf_pair(o, 0, "SECTION");
-    dxf_pair(o, 2, "HEADER");
-    dxf_pair(o, 9, "$ACADVER");
-    dxf_pair(o, 1, "AC1015");
-    dxf_pair(o, 9, "$HANDSEED");
-    dxf_pair(o, 5, "FFFF");
-    dxf_pair(o, 0, "ENDSEC");
-    dxf_pair(o, 0, "SECTION");
-    dxf_pair(o, 2, "ENTITIES");
+    char h[16];
+    snprintf(h, sizeof h, "%X", handle);
     dxf_pair(o, 0, "SPLINE");
-    dxf_pair(o, 5, "100");
+    dxf_pair(o, 5, h);
     dxf_pair(o, 100, "AcDbEntity");
     dxf_pair(o, 8, "0");
     dxf_pair(o, 100, "AcDbSpline");
@@ -139,6 +126,43 @@ int cli_export_dxf(cli_out *o, const cli_bspline *b)
         dxf_num(o, 20, p[1]);
         dxf_num(o, 30, planar ? 0.0 : p[2]);
     }
+}
+
+/* Entity handles: 0x100, 0x101, ..., below $HANDSEED. */
+#define DXF_FIRST_HANDLE 0x100u
+#define DXF_MAX_SPLINES (0xFFFFFFu - DXF_FIRST_HANDLE)
+
+int cli_export_dxf(cli_out *o, const cli_bspline *b, size_t count)
+{
+    if (b[0].dim != 2 && b[0].dim != 3) {
+        cli_error("export: DXF holds curves in 2-D or 3-D, this one has %zu coordinates (write "
+                  ".json or .npy instead)",
+                  b[0].dim);
+        return CLI_INPUT;
+    }
+    if (count > DXF_MAX_SPLINES) {
+        cli_error("export: %zu pieces are more SPLINE entities than a DXF file's handles "
+                  "number (at most %u)",
+                  count, DXF_MAX_SPLINES);
+        return CLI_INPUT;
+    }
+    char seed[16]; /* above every handle */
+    unsigned next = DXF_FIRST_HANDLE + (unsigned)count;
+    snprintf(seed, sizeof seed, "%X", next > 0xFFFFu ? next : 0xFFFFu);
+    dxf_pair(o, 999,
+             count > 1 ? "l1spline export: clamped B-splines (one SPLINE entity a piece)"
+                       : "l1spline export: a clamped B-spline (SPLINE entity)");
+    dxf_pair(o, 0, "SECTION");
+    dxf_pair(o, 2, "HEADER");
+    dxf_pair(o, 9, "$ACADVER");
+    dxf_pair(o, 1, "AC1015");
+    dxf_pair(o, 9, "$HANDSEED");
+    dxf_pair(o, 5, seed);
+    dxf_pair(o, 0, "ENDSEC");
+    dxf_pair(o, 0, "SECTION");
+    dxf_pair(o, 2, "ENTITIES");
+    for (size_t k = 0; k < count; k++)
+        dxf_spline(o, &b[k], DXF_FIRST_HANDLE + (unsigned)k);
     dxf_pair(o, 0, "ENDSEC");
     dxf_pair(o, 0, "EOF");
     return CLI_OK;
@@ -146,26 +170,43 @@ int cli_export_dxf(cli_out *o, const cli_bspline *b)
 
 /* ---- JSON and .npy ---- */
 
-int cli_export_json(cli_out *o, const cli_bspline *b, int functional)
+/* One B-spline as a JSON object; ind: the indent of its members. */
+static void json_bspline(cli_out *o, const cli_bspline *b, int functional, const char *ind)
 {
     cli_out_printf(o,
-                   "{\n  \"format\": \"l1spline-bspline\",\n  \"degree\": %d,\n  \"dim\": %zu,\n"
-                   "  \"closed\": %s,\n  \"functional\": %s,\n  \"knots\": [",
-                   b->degree, b->dim, b->closed ? "true" : "false", functional ? "true" : "false");
+                   "{\n%s\"format\": \"l1spline-bspline\",\n%s\"degree\": %d,\n%s\"dim\": %zu,\n"
+                   "%s\"closed\": %s,\n%s\"functional\": %s,\n%s\"knots\": [",
+                   ind, ind, b->degree, ind, b->dim, ind, b->closed ? "true" : "false", ind,
+                   functional ? "true" : "false", ind);
     for (size_t i = 0; i < b->nknots; i++) {
         if (i)
             cli_out_write(o, ", ", 2);
         put_num(o, b->knots[i]);
     }
-    cli_out_str(o, "],\n  \"control_points\": [");
+    cli_out_printf(o, "],\n%s\"control_points\": [", ind);
     for (size_t i = 0; i < b->nctrl; i++) {
-        cli_out_str(o, i ? ",\n    [" : "\n    [");
+        cli_out_printf(o, "%s%s  [", i ? ",\n" : "\n", ind);
         for (size_t c = 0; c < b->dim; c++) {
             if (c)
                 cli_out_write(o, ", ", 2);
             put_num(o, b->ctrl[i * b->dim + c]);
         }
         cli_out_str(o, "]");
+    }
+    cli_out_printf(o, "\n%s]\n%.*s}", ind, (int)strlen(ind) - 2, ind);
+}
+
+int cli_export_json(cli_out *o, const cli_bspline *b, size_t count, int functional, int cut)
+{
+    if (!cut) {
+        json_bspline(o, b, functional, "  ");
+        cli_out_str(o, "\n");
+        return CLI_OK;
+    }
+    cli_out_str(o, "{\n  \"format\": \"l1spline-bspline-pieces\",\n  \"pieces\": [");
+    for (size_t k = 0; k < count; k++) {
+        cli_out_str(o, k ? ",\n    " : "\n    ");
+        json_bspline(o, &b[k], functional, "      ");
     }
     cli_out_str(o, "\n  ]\n}\n");
     return CLI_OK;

@@ -31,11 +31,14 @@ int cli_bspline_build(const l1s_curve *cv, int functional, cli_bspline *b);
 void cli_bspline_free(cli_bspline *b);
 
 /* ASCII DXF (AC1015: HEADER and ENTITIES sections) with one SPLINE entity
- * of the B-spline; dim 2 (z = 0, planar flag and normal) or 3, else
- * CLI_INPUT with a message. */
-int cli_export_dxf(cli_out *out, const cli_bspline *b);
-/* {"degree", "dim", "closed", "functional", "knots", "control_points"}. */
-int cli_export_json(cli_out *out, const cli_bspline *b, int functional);
+ * per B-spline of b[0..count-1] (the pieces of a cut, in order); dim 2
+ * (z = 0, planar flag and normal) or 3, else CLI_INPUT with a message. */
+int cli_export_dxf(cli_out *out, const cli_bspline *b, size_t count);
+/* {"format": "l1spline-bspline", "degree", "dim", "closed", "functional",
+ * "knots", "control_points"} of b[0]; with cut (--corners, --gaps) the
+ * object {"format": "l1spline-bspline-pieces", "pieces": [...]} of the
+ * count B-splines, each such an object. */
+int cli_export_json(cli_out *out, const cli_bspline *b, size_t count, int functional, int cut);
 /* One 1-D float64 .npy: degree, dim, closed, nknots, nctrl, then the
  * knots, then the control points row-major. */
 int cli_export_npy(cli_out *out, const cli_bspline *b);
