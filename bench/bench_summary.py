@@ -390,6 +390,22 @@ def tune_section(R, out):
         out.table(["threads", "batch", "speed-up", "pipeline", "speed-up"], rows)
 
 
+def large_section(R, out):
+    """Batch against pipeline where the data leave the cache (n = 1e7)."""
+    lg = R.find("tune_large")
+    if not lg:
+        return
+    out.title("Batch against pipeline, d = 3, n = 1e7 (ms per fit; ratio > 1: the pipeline wins)")
+    threads = sorted({kv["threads"] for kv, _ in lg})
+    rows = []
+    for K in sorted({int(kv["K"]) for kv, _ in lg}):
+        b = R.seconds("tune_large", engine="batch", K=K)
+        p = R.seconds("tune_large", engine="pipeline", K=K)
+        rows.append([str(K), fmt_time(b), fmt_time(p), fmt_ratio(b, p)])
+    out.table(["K (threads %s)" % ",".join(threads), "batch", "pipeline", "batch / pipeline"],
+              rows)
+
+
 def mem_section(mem, out):
     if not mem:
         return
@@ -579,6 +595,7 @@ def main():
     eval_section(R, out)
     object_section(R, out)
     tune_section(R, out)
+    large_section(R, out)
     mem_section(mem, out)
     cli = []
     if a.cli:

@@ -5,12 +5,15 @@
  * over chunk sizes 16..65536 windows (x4; quick: x64) on the largest thread
  * count, and over thread counts 1, 2, 4, ... (up to the cores;
  * --l1s_max_threads=N to change) with the default chunk. README.md tells how to re-run them.
+ * And the pipeline's question (issue: does it win where the data leave the
+ * cache?): n = 1e7, d = 3, K = 1..8, batch against pipeline on the largest
+ * thread count ('tune_large/'; the input alone is 240 MB, D^1..D^8 1.9 GB).
  */
 #include <stdio.h>
 
 #include "bench.h"
 
-enum { TUNE_N = 1000000, MAX_TUNE = 128 };
+enum { TUNE_N = 1000000, TUNE_LARGE_N = 10000000, MAX_TUNE = 128 };
 
 static fit_case tune_cases[MAX_TUNE];
 static size_t ntune;
@@ -20,13 +23,24 @@ static void bm_tune(gb_state *st, void *user)
     bench_fit_curve_run(st, user, TUNE_N);
 }
 
-static void add(const char *name, l1s_engine e, int threads, size_t chunk)
+static void bm_tune_large(gb_state *st, void *user)
+{
+    bench_fit_curve_run(st, user, TUNE_LARGE_N);
+}
+
+static void add_order(const char *name, l1s_engine e, int threads, size_t chunk, int order,
+                      void (*fn)(gb_state *, void *))
 {
     if (ntune == MAX_TUNE)
         return; /* more thread counts than anyone has cores */
     fit_case *fc = &tune_cases[ntune++];
-    *fc = (fit_case){e, threads, 2, 0, chunk};
-    gb_unit_set(bench_common(gb_register(name, bm_tune, fc), 0), GB_MS);
+    *fc = (fit_case){e, threads, order, 0, chunk};
+    gb_unit_set(bench_common(gb_register(name, fn, fc), 0), GB_MS);
+}
+
+static void add(const char *name, l1s_engine e, int threads, size_t chunk)
+{
+    add_order(name, e, threads, chunk, 2, bm_tune);
 }
 
 void bench_register_tune(void)
@@ -46,6 +60,11 @@ void bench_register_tune(void)
             snprintf(name, sizeof name, "tune_threads/d:3/K:2/engine:%s/threads:%d/n:%d", en,
                      threads[k], TUNE_N);
             add(name, engines[e], threads[k], 0);
+        }
+        for (int K = 1; K <= 8; K++) {
+            snprintf(name, sizeof name, "tune_large/d:3/K:%d/engine:%s/threads:%d/n:%d", K, en,
+                     bench_cfg.max_threads, TUNE_LARGE_N);
+            add_order(name, engines[e], bench_cfg.max_threads, 0, K, bm_tune_large);
         }
     }
 }

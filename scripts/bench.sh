@@ -28,7 +28,7 @@ for a in "$@"; do
   esac
 done
 
-dir=build-bench
+dir=${L1S_BENCH_DIR:-build-bench}
 if [ "$build" -eq 1 ]; then
   scripts/setup.sh
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DL1S_BUILD_TESTS=OFF -DL1S_BUILD_BENCH=ON >/dev/null
