@@ -6,9 +6,8 @@
  * full: getopt_long's unambiguous prefixes are refused, so that a new
  * option can never change what an existing command line means.
  */
-#define _GNU_SOURCE /* getopt_long */
 #include <errno.h>
-#include <getopt.h>
+#include <getopt.h> /* getopt_long: glibc declares it without _GNU_SOURCE */
 #include <limits.h>
 #include <math.h>
 #include <stddef.h>

@@ -4,9 +4,9 @@
  * OUT's directory that is renamed over OUT only once everything is written,
  * so a failure (or an interrupt) never leaves a half-written OUT. Rows of
  * numbers are formatted (cli_fmt17) on several threads and written in
- * order.
+ * order. readlink, fchmod and fstatvfs are POSIX.1-2008 (the build's
+ * _POSIX_C_SOURCE).
  */
-#define _XOPEN_SOURCE 700 /* readlink, fchmod, fstatvfs */
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
@@ -79,11 +79,11 @@ static void on_bus(int sig)
     static const char head[] = "l1spline: ", tail[] = ": the input file shrank while it was "
                                                       "being read (it must not change during the "
                                                       "run)\n";
-    ssize_t ignored = write(STDERR_FILENO, head, sizeof head - 1);
-    ignored = write(STDERR_FILENO, bus_input[0] ? bus_input : "input",
-                    strlen(bus_input[0] ? bus_input : "input"));
-    ignored = write(STDERR_FILENO, tail, sizeof tail - 1);
-    (void)ignored;
+    const char *name = bus_input[0] ? bus_input : "input";
+    int ok = write(STDERR_FILENO, head, sizeof head - 1) >= 0;
+    ok = ok && write(STDERR_FILENO, name, strlen(name)) >= 0;
+    ok = ok && write(STDERR_FILENO, tail, sizeof tail - 1) >= 0;
+    (void)ok; /* nothing more to do when standard error is gone */
     _exit(CLI_INPUT);
 }
 
@@ -647,7 +647,7 @@ int cli_out_rows(cli_out *o, size_t nrows, size_t ncols, cli_row_fn fn, const vo
         return CLI_OK;
     rows_job j = {.fn = fn, .ctx = ctx, .nrows = nrows, .ncols = ncols};
     j.rows_per = ((size_t)1 << 15) / ncols < 16 ? 16 : ((size_t)1 << 15) / ncols;
-    j.nblocks = (nrows + j.rows_per - 1) / j.rows_per;
+    j.nblocks = nrows / j.rows_per + (nrows % j.rows_per != 0); /* >= 1, no overflow */
     size_t t = threads < 1 ? 1 : (size_t)threads;
     if (t > j.nblocks)
         t = j.nblocks;

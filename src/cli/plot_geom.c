@@ -205,7 +205,7 @@ int plot_view_make(plot_view *v, const plot_view_spec *s)
 void plot_shortest(char *buf, double v)
 {
     if (v == 0) {
-        strcpy(buf, "0");
+        snprintf(buf, PLOT_LABEL_CAP, "0");
         return;
     }
     for (int prec = 15; prec <= 17; prec++) {
@@ -245,7 +245,7 @@ static void format_tick(char *buf, double v, int k)
         if (dec > 16)
             dec = 16;
         if (v == 0)
-            strcpy(buf, "0");
+            snprintf(buf, PLOT_LABEL_CAP, "0");
         else
             snprintf(buf, PLOT_LABEL_CAP, "%.*e", dec, v);
         tidy_exponent(buf);
@@ -345,7 +345,10 @@ void plot_ticks_make(plot_ticks *t, double lo, double hi, int target)
     int n = 0;
     double mult[PLOT_MAX_TICKS]; /* each tick's multiple of the step */
     if (m1 >= m0 && m1 - m0 < PLOT_MAX_TICKS) {
-        for (double m = m0; m <= m1; m++) {
+        /* An integer counter: m0 + i is exact (|m| < 2^50). */
+        int count = (int)(m1 - m0);
+        for (int i = 0; i <= count; i++) {
+            double m = m0 + i;
             double v = m * step;
             if (v == 0)
                 v = 0; /* no "-0" */

@@ -548,7 +548,9 @@ static int make_combs(plot_scene *s, const cli_plot *pl)
     comb_legend(s, pl);
     rc = 0;
 done:
-    for (int i = 0; i < s->ncurves; i++)
+    /* Every slot (the unused ones are zero): what was allocated does not
+     * depend on s->ncurves staying as it was. */
+    for (int i = 0; i < CLI_PLOT_MAX_CURVES; i++)
         comb_raw_free(&raw[i]);
     free(k);
     return rc;

@@ -51,6 +51,14 @@ dup = walk(100, 2); dup[50] = dup[49]
 np.save("dup.npy", dup)
 with open("pts.csv", "w") as f:
     f.write("1,2\n3,4\n5,7\n")
+# Malformed .npy files: both programs parse the header with one parser.
+np.save("int.npy", np.arange(12).reshape(6, 2))                # dtype '<i8'
+np.save("fortran.npy", np.asfortranarray(walk(6, 2)))          # Fortran order
+np.save("cube.npy", walk(8, 2).reshape(2, 4, 2))               # 3-D
+raw = open("open3.npy", "rb").read()
+open("short.npy", "wb").write(raw[:-8])                        # the body too short
+open("cut.npy", "wb").write(raw[:40])                          # the header cut
+open("magic.npy", "wb").write(b"\x93NUMPX" + raw[6:])          # bad magic
 EOF
 
 # same NAME NP OPTIONS... : both programs on the same input, same bytes.
@@ -107,6 +115,10 @@ bad_as_cli 3 nan.npy
 bad_as_cli 2 dup.npy
 bad_as_cli 4 --functional --closed func.npy
 bad_as_cli 2 missing.npy
+for f in int fortran cube short cut; do
+  bad_as_cli 2 "$f.npy"
+done
+bad_as_cli 2 --input-format npy magic.npy
 bad 2 2 pts.csv
 bad 2 2 --method global open3.npy
 bad 2 2 --order 0 open3.npy

@@ -60,7 +60,13 @@ static int all_ok(int rc)
 {
     int bad = rc != CLI_OK, any = 0;
     MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    return !any;
+    return !any && rc == CLI_OK; /* rc == CLI_OK is implied; it shows the analyzer so */
+}
+
+/* A byte offset in a file (computed in 64-bit unsigned) as MPI-IO's type. */
+static MPI_Offset file_offset(uint64_t bytes)
+{
+    return (MPI_Offset)bytes;
 }
 
 static void help(void)
@@ -109,8 +115,9 @@ static int read_records(run *R, uint64_t first, uint64_t count, double *out)
         SAY(R, "out of memory");
         return CLI_INTERNAL;
     }
-    MPI_Offset at = (MPI_Offset)(R->data_start + first * rec);
-    for (uint64_t k = 0, done = 0; k < rounds; k++) {
+    MPI_Offset at = file_offset(R->data_start + first * rec);
+    uint64_t done = 0;
+    for (uint64_t k = 0; k < rounds; k++) {
         size_t here = bytes - done < IO_ROUND ? (size_t)(bytes - done) : IO_ROUND;
         MPI_Status ms;
         if (MPI_File_read_at_all(R->in, at + (MPI_Offset)done, raw + done, (int)here, MPI_BYTE,
@@ -122,7 +129,9 @@ static int read_records(run *R, uint64_t first, uint64_t count, double *out)
             err = 1;
         done += here;
     }
-    for (uint64_t i = 0; i < count * R->cols; i++) {
+    if (done != bytes)
+        err = 1;
+    for (uint64_t i = 0; !err && i < bytes / (uint64_t)R->itemsize; i++) { /* count * cols */
         unsigned char *b = raw + i * (size_t)R->itemsize;
         if (R->swap)
             swap_bytes(b, (size_t)R->itemsize);
@@ -153,7 +162,7 @@ static void read_one(run *R, uint64_t record, double *out)
     if (R->cols > 64)
         return;
     MPI_Status ms;
-    if (MPI_File_read_at(R->in, (MPI_Offset)(R->data_start + record * rec), b, (int)rec, MPI_BYTE,
+    if (MPI_File_read_at(R->in, file_offset(R->data_start + record * rec), b, (int)rec, MPI_BYTE,
                          &ms) != MPI_SUCCESS)
         return;
     for (uint64_t c = 0; c < R->cols; c++) {
@@ -404,7 +413,7 @@ static int write_table(run *R, MPI_File out, const table *t, uint64_t first, uin
                        t->deriv + (size_t)(j - 1) * block + r * t->dim, t->dim * sizeof(double));
         }
         to_le(blk, here * ncols);
-        MPI_Offset at = (MPI_Offset)(hlen + (first + lo) * ncols * sizeof(double));
+        MPI_Offset at = file_offset(hlen + (first + lo) * ncols * sizeof(double));
         MPI_Status ms;
         if (MPI_File_write_at_all(out, at, blk, (int)(here * ncols * sizeof(double)), MPI_BYTE,
                                   &ms) != MPI_SUCCESS)
@@ -525,6 +534,9 @@ static int check_finite(run *R, const double *v, uint64_t first, uint64_t count)
 {
     uint64_t mine[3] = {UINT64_MAX, 0, 0};
     for (uint64_t i = 0; i < count * R->cols; i++)
+        /* read_records filled these count * cols values (it read count *
+         * cols * itemsize bytes); the analyzer does not relate the products. */
+        // NOLINTNEXTLINE(clang-analyzer-core.CallAndMessage)
         if (!isfinite(v[i])) {
             mine[0] = first + i / R->cols;
             mine[1] = i % R->cols;
@@ -607,13 +619,14 @@ static int fit_file(run *R)
     uint64_t lo = r * q + (r < rem ? r : rem), hi = lo + q + (r < rem ? 1 : 0);
     uint64_t from = lo > 0 ? lo - 1 : 0, count = hi - from;
     size_t cols = (size_t)R->cols, local = (size_t)(hi - lo), skip = (size_t)(lo - from);
-    size_t dim = o->functional ? cols - 1 : cols, K = (size_t)o->order;
+    const int functional = o->functional;
+    size_t dim = functional ? cols - 1 : cols, K = (size_t)o->order;
     double *v = malloc(((size_t)count ? (size_t)count : 1) * cols * sizeof(double));
-    double *x = o->functional ? malloc((local ? local : 1) * sizeof(double)) : NULL;
-    double *y = o->functional ? malloc((local ? local : 1) * dim * sizeof(double)) : NULL;
+    double *x = functional ? malloc((local ? local : 1) * sizeof(double)) : NULL;
+    double *y = functional ? malloc((local ? local : 1) * dim * sizeof(double)) : NULL;
     double *u = malloc((local ? local : 1) * sizeof(double));
     double *deriv = malloc((local ? local : 1) * dim * K * sizeof(double));
-    if (!all_ok(v && u && deriv && (!o->functional || (x && y)) ? CLI_OK : CLI_INTERNAL)) {
+    if (!all_ok(v && u && deriv && (!functional || (x && y)) ? CLI_OK : CLI_INTERNAL)) {
         SAY(R, "out of memory");
         rc = CLI_INTERNAL;
         goto free_fail;
@@ -629,7 +642,7 @@ static int fit_file(run *R)
     l1s_report rep;
     l1s_status st;
     const double *pts = v + skip * cols;
-    if (o->functional) {
+    if (functional) {
         for (size_t i = 0; i < local; i++) {
             x[i] = pts[i * cols];
             memcpy(y + i * dim, pts + i * cols + 1, dim * sizeof(double));

@@ -14,9 +14,6 @@
 
 /* A parsed .npy header. */
 typedef struct mpi_npy {
-    char descr[16];
-    int fortran;
-    uint64_t shape[2];
     uint64_t rows, cols;
     int itemsize; /* 8 or 4 */
     int swap;     /* big-endian data */
