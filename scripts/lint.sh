@@ -2,9 +2,13 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The habits, checked: clang-format on every C/C++ file, cppcheck on every
 # source and test at zero findings, and clang-tidy (the repository's
-# .clang-tidy) at zero findings on the library (src/*.c, src/global/). The
-# command-line programs (src/cli/, src/mpi/) are not yet under clang-tidy:
-# their analyzer findings are being worked through.
+# .clang-tidy) at zero findings on the library (src/*.c, src/global/) and
+# the command-line programs (src/cli/*.c, src/cli/*.cc, src/mpi/). A false
+# positive is silenced on its line, NOLINT(check) with the reason.
+# clang-tidy runs one file per process: with several files in one process,
+# clang 14's va_list checker reports every vsnprintf after the first file.
+# The optional components (src/mpi/: MPI found, L1S_MPI=ON; src/global/:
+# GLPK found) are checked when the build dir has them.
 # Usage: scripts/lint.sh [build-dir-with-compile_commands.json]
 # Non-zero exit on any finding.
 set -euo pipefail
@@ -36,8 +40,33 @@ if [ ! -f "$build/compile_commands.json" ]; then
   cmake -S . -B "$build" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DL1S_BUILD_BENCH=OFF >/dev/null
   cmake --build "$build" -j "$jobs" >/dev/null
 fi
-mapfile -t csrc < <(git ls-files 'src/*.c' 'src/global/*.c' | grep -v '^src/cli/\|^src/mpi/')
-out=$(printf '%s\n' "${csrc[@]}" | xargs -P "$jobs" -n 4 clang-tidy -p "$build" --quiet 2>/dev/null \
+# One compile command per file (the first: a file of two programs, such as
+# src/cli/opts.c, would otherwise be analysed twice in one process).
+db=$(mktemp -d)
+trap 'rm -rf "$db"' EXIT
+python3 - "$build/compile_commands.json" "$db/compile_commands.json" <<'EOF'
+import json, sys
+seen, out = set(), []
+for e in json.load(open(sys.argv[1])):
+    if e["file"] not in seen:
+        seen.add(e["file"])
+        out.append(e)
+json.dump(out, open(sys.argv[2], "w"), indent=1)
+EOF
+mapfile -t csrc < <(git ls-files 'src/*.c' 'src/*.cc') # a pathspec's * spans directories
+tidy=()
+for f in "${csrc[@]}"; do
+  if grep -q "\"file\": \".*/$f\"" "$db/compile_commands.json"; then
+    tidy+=("$f")
+  elif [[ $f == src/mpi/* || $f == src/global/* ]]; then
+    echo "    not built here (optional component), not checked: $f"
+  else
+    echo "lint: clang-tidy: $f is not in $build/compile_commands.json"
+    fail=1
+  fi
+done
+echo "    (${#tidy[@]} files)"
+out=$(printf '%s\n' "${tidy[@]}" | xargs -P "$jobs" -n 1 clang-tidy -p "$db" --quiet 2>/dev/null \
   | grep -E "(warning|error):" || true)
 if [ -n "$out" ]; then
   echo "$out"

@@ -16,6 +16,9 @@ static void emit(const char *prefix, const char *fmt, va_list ap)
     int k = snprintf(line, sizeof line, "l1spline: %s", prefix);
     if (k < 0 || (size_t)k >= sizeof line)
         k = 0;
+    /* ap is the callers' va_start: the analyzer of clang 14 loses it when
+     * a va_list is passed on to an inlined function. */
+    // NOLINTNEXTLINE(clang-analyzer-valist.Uninitialized)
     int m = vsnprintf(line + k, sizeof line - (size_t)k, fmt, ap);
     if (m < 0)
         m = 0;

@@ -647,13 +647,15 @@ int cli_out_rows(cli_out *o, size_t nrows, size_t ncols, cli_row_fn fn, const vo
         return CLI_OK;
     rows_job j = {.fn = fn, .ctx = ctx, .nrows = nrows, .ncols = ncols};
     j.rows_per = ((size_t)1 << 15) / ncols < 16 ? 16 : ((size_t)1 << 15) / ncols;
-    j.nblocks = nrows / j.rows_per + (nrows % j.rows_per != 0); /* >= 1, no overflow */
+    j.nblocks = (nrows - 1) / j.rows_per + 1; /* nrows >= 1; no overflow */
     size_t t = threads < 1 ? 1 : (size_t)threads;
     if (t > j.nblocks)
         t = j.nblocks;
     j.nslots = t == 1 ? 1 : RING_PER_THREAD * t;
     if (ncols > SIZE_MAX / NUM_MAX / j.rows_per)
         goto nomem;
+    /* nslots >= 1 and t >= 1: nblocks >= 1 (nrows >= 1). */
+    // NOLINTNEXTLINE(clang-analyzer-optin.portability.UnixAPI)
     j.text = calloc(j.nslots, sizeof *j.text);
     j.len = calloc(j.nslots, sizeof *j.len);
     j.ready = calloc(j.nslots, sizeof *j.ready);

@@ -241,18 +241,22 @@ static void post_all(xchg *x)
     }
 }
 
-/* Counts the exchange; allocates its buffers unless x->recv, x->send and
- * x->req are set (then they must be large enough: the caller's bound).
- * Local: returns L1S_ERR_NOMEM for the next agreement to spread. */
-static l1s_status xplan(xchg *x)
+/* Counts the exchange, over the caller's buffers x->recv, x->send and
+ * x->req (large enough: the caller's bound). */
+static void xcount(xchg *x)
 {
     x->counting = 1;
     x->nsend = x->nrecv = 0;
     x->nmsg = 0;
     post_all(x);
     x->counting = 0;
-    if (x->recv)
-        return L1S_OK;
+}
+
+/* Counts the exchange and allocates its buffers. Local: returns
+ * L1S_ERR_NOMEM for the next agreement to spread. */
+static l1s_status xplan(xchg *x)
+{
+    xcount(x);
     x->owned = 1;
     x->recv = malloc((x->nrecv ? x->nrecv : 1) * sizeof(double));
     x->send = malloc((x->nsend ? x->nsend : 1) * sizeof(double));
@@ -267,6 +271,8 @@ static void xrun(xchg *x)
     x->used = 0;
     x->nreq = 0;
     post_all(x);
+    /* post_all's MPI_Irecv and MPI_Isend calls filled x->req[0, nreq). */
+    // NOLINTNEXTLINE(clang-analyzer-optin.mpi.MPI-Checker)
     MPI_Waitall(x->nreq, x->req, MPI_STATUSES_IGNORE);
 }
 
@@ -466,7 +472,7 @@ static l1s_status fit(ctx *c, call *a, fault f, bufs *B, l1s_report *r)
                .recv = B->brecv,
                .send = B->bsend,
                .req = B->breq};
-    xplan(&bx);
+    xcount(&bx);
     xrun(&bx);
     const double *prev = a->n && g > 0 ? B->brecv : NULL;
 
@@ -636,6 +642,8 @@ static l1s_status fit(ctx *c, call *a, fault f, bufs *B, l1s_report *r)
         left = (size_t)B->spans[2 * rank].len;
         right = (size_t)B->spans[2 * rank + 1].len;
         rows = left + m_local + right;
+        /* d >= 1: d == 0 is an argument error, spread in round A. */
+        // NOLINTNEXTLINE(clang-analyzer-optin.portability.UnixAPI)
         ext = malloc((rows ? rows : 1) * d * sizeof(double));
         edu = malloc((rows ? rows : 1) * sizeof(double));
         epar = malloc((rows ? rows : 1) * sizeof(double));
@@ -750,7 +758,7 @@ static MPI_Comm library_comm(MPI_Comm comm)
         return *dup;
     /* Collective on first use; an allocation failure falls back on a
      * duplicate that is not cached (the caller's comm is never used). */
-    dup = malloc(sizeof *dup);
+    dup = malloc(sizeof *dup); // NOLINT(bugprone-sizeof-expression): MPI_Comm, a pointer handle
     MPI_Comm fresh;
     MPI_Comm_dup(comm, &fresh);
     if (!dup)
