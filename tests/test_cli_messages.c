@@ -3,7 +3,9 @@
  * One input, one message, whatever the path: a fit that fails at a point
  * gives the same line from the batch fit, the stream and sample, naming
  * the first failing point in input order by its line (never line 0) or
- * record. The inputs are built so that the failing point is known.
+ * record; a bad row or value after that point does not change it, one
+ * before it is the message. The inputs are built so that the failing point
+ * is known.
  */
 #include "test_cli_support.h"
 
@@ -53,9 +55,10 @@ static char *same_message(const char *path)
     return first;
 }
 
+/* text: the file's content, or NULL for a file already written. */
 static void expect(const char *name, const char *text, const char *fmt)
 {
-    const char *path = tc_write_text(name, text);
+    const char *path = text ? tc_write_text(name, text) : tc_path(name);
     char *got = same_message(path);
     char want[1024] = "l1spline: ";
     size_t k = strlen(want);
@@ -130,13 +133,99 @@ static void test_overflow(void **state)
     free(got);
 }
 
+/* `cat path | l1spline fit - -o out` (a pipe: the stream) must fail with
+ * status 2 and the line want_fmt with "<stdin>" for %s, in every read size. */
+static void expect_pipe(const char *path, const char *want_fmt)
+{
+    static const char *const blocks[] = {NULL, "1", "7", "64", "4096"};
+    char cmd[1600], want[1024] = "l1spline: ";
+    size_t k = strlen(want);
+    snprintf(want + k, sizeof want - k - 1, want_fmt, "<stdin>");
+    strcat(want, "\n");
+    snprintf(cmd, sizeof cmd, "cat '%s' | '%s' fit - -o '%s'", path, tc_cli, tc_path("out.csv"));
+    for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) {
+        if (blocks[i])
+            setenv("L1S_READ_BLOCK", blocks[i], 1);
+        tc_result r;
+        tc_spawn(&r, "/bin/sh", NULL, NULL, (const char *const[]){"-c", cmd, NULL});
+        unsetenv("L1S_READ_BLOCK");
+        assert_int_equal(r.status, 2);
+        assert_false(tc_exists(tc_path("out.csv")));
+        if (strcmp(r.err, want) != 0) {
+            print_error("read block %s: '%s', expected '%s'\n", blocks[i] ? blocks[i] : "default",
+                        r.err, want);
+            fail();
+        }
+        tc_free(&r);
+    }
+}
+
+#define DUP3                                                                                       \
+    "%s:3:1: duplicate point: equal to the previous point on line 2 (use --drop-duplicates "       \
+    "to drop it)"
+
+/* A failing point and a bad row: the first in input order wins, from a
+ * file (batch, stream, sample) and from a pipe, whatever the read size. */
+static void test_point_then_row(void **state)
+{
+    (void)state;
+    const char *dup_then_x = "0,0\n1,0.5\n1,0.5\n2,1\n3,0\n4,x\n5,2\n6,1\n";
+    expect("dup_then_x.csv", dup_then_x, DUP3);
+    expect_pipe(tc_path("dup_then_x.csv"), DUP3);
+    const char *x_then_dup = "0,0\n1,0.5\n2,1\n3,x\n4,2\n4,2\n6,1\n";
+    expect("x_then_dup.csv", x_then_dup, "%s:4:2: not a number: 'x'");
+    expect_pipe(tc_path("x_then_dup.csv"), "%s:4:2: not a number: 'x'");
+    /* A bad row of another kind (a field too many), far from the point. */
+    enum { N = 20000 };
+    size_t cap = (size_t)N * 24 + 64, len = 0;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    for (int i = 0; i < N; i++) {
+        int x = i == 5001 ? 5000 : i; /* line 5002 repeats line 5001 */
+        len += (size_t)snprintf(text + len, cap - len, i == 15000 ? "%d,%d,1\n" : "%d,%d\n", x,
+                                i == 5001 ? (5000 * 7) % 13 : (i * 7) % 13);
+    }
+    const char *far = "%s:5002:1: duplicate point: equal to the previous point on line 5001 (use "
+                      "--drop-duplicates to drop it)";
+    expect("far_dup_then_row.csv", text, far);
+    expect_pipe(tc_path("far_dup_then_row.csv"), far);
+    free(text);
+}
+
+/* The same in binary: a duplicate record before a NaN, and after one. */
+static void test_point_then_value(void **state)
+{
+    (void)state;
+    enum { N = 100 };
+    double v[2 * N];
+    for (int i = 0; i < N; i++) {
+        v[2 * i] = i;
+        v[2 * i + 1] = (i * 7) % 13;
+    }
+    v[2 * 20] = v[2 * 19];
+    v[2 * 20 + 1] = v[2 * 19 + 1]; /* record 20 repeats record 19 */
+    v[2 * 50 + 1] = NAN;
+    const char *dn = tc_write_npy("dup_then_nan.npy", "<f8", 1, N, 2, v);
+    const char *dup20 = "%s: record 20: duplicate point: equal to the previous point at record 19 "
+                        "(use --drop-duplicates to drop it)";
+    expect("dup_then_nan.npy", NULL, dup20);
+    (void)dn;
+    expect_pipe(tc_path("dup_then_nan.npy"), dup20);
+    v[2 * 20] = 20; /* no duplicate there, one after the NaN */
+    v[2 * 60] = v[2 * 59];
+    v[2 * 60 + 1] = v[2 * 59 + 1];
+    tc_write_npy("nan_then_dup.npy", "<f8", 1, N, 2, v);
+    const char *nan50 = "%s: record 50, column 1: not a finite number: nan";
+    expect("nan_then_dup.npy", NULL, nan50);
+    expect_pipe(tc_path("nan_then_dup.npy"), nan50);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_lost_chord),
-        cmocka_unit_test(test_first_in_order),
-        cmocka_unit_test(test_far_point),
-        cmocka_unit_test(test_overflow),
+        cmocka_unit_test(test_lost_chord),     cmocka_unit_test(test_first_in_order),
+        cmocka_unit_test(test_far_point),      cmocka_unit_test(test_overflow),
+        cmocka_unit_test(test_point_then_row), cmocka_unit_test(test_point_then_value),
     };
     return cmocka_run_group_tests(tests, group_setup, tc_teardown);
 }

@@ -163,7 +163,8 @@ static int fit_batch(const cli_opts *o, cli_format ofmt, cli_out *out, cli_progr
 
 /* Input lines of the last points pushed, by point index modulo the size:
  * a failure is found at most a few windows (2K + 4 points) behind the
- * newest point, far inside this. */
+ * newest point, far inside this (points are pushed LINE_RING / 2 at most
+ * at a time). */
 #define LINE_RING 4096
 
 typedef struct streamer {
@@ -274,6 +275,19 @@ static void count_distinct(streamer *s, const double *v, size_t rows)
     memcpy(s->last, v + (rows - 1) * d, d * sizeof(double));
 }
 
+/* A bad row after the points pushed: a point that fails before it is the
+ * first error in input order (the batch fit names it too), else the row. */
+static int stream_bad_row(streamer *s, l1s_status *ls)
+{
+    l1s_status fs = l1s_stream_finish(s->st);
+    size_t at = l1s_stream_error_index(s->st);
+    if (fs != L1S_OK && fs != L1S_ERR_TOO_FEW && at < s->pushed) {
+        *ls = fs;
+        return CLI_OK; /* stream_failed words it */
+    }
+    return cli_reader_report_held(s->r);
+}
+
 /* Reads and pushes every block; *ls: the library's status. Returns the
  * reader's status (its message printed). */
 static int stream_pump(streamer *s, cli_out *out, l1s_status *ls)
@@ -285,16 +299,24 @@ static int stream_pump(streamer *s, cli_out *out, l1s_status *ls)
         const size_t *lines;
         size_t first, rows;
         int rc = cli_reader_next(s->r, &v, &lines, &first, &rows);
+        if (rc != CLI_OK && cli_reader_held_row(s->r) != SIZE_MAX)
+            return stream_bad_row(s, ls);
         if (rc != CLI_OK || rows == 0)
             return rc;
-        for (size_t i = 0; i < rows && lines; i++)
-            s->ring[(s->pushed + i) % LINE_RING] = lines[i];
-        if (s->o->drop_duplicates)
-            count_distinct(s, v, rows);
-        *ls = l1s_stream_push(s->st, rows, v);
-        s->pushed += rows;
-        if (*ls != L1S_OK)
-            return CLI_OK;
+        /* In pieces of half the line ring, so that a failure is found
+         * within the ring's reach of the newest point pushed. */
+        for (size_t done = 0; done < rows;) {
+            size_t m = rows - done < LINE_RING / 2 ? rows - done : LINE_RING / 2;
+            for (size_t i = 0; i < m && lines; i++)
+                s->ring[(s->pushed + i) % LINE_RING] = lines[done + i];
+            if (s->o->drop_duplicates)
+                count_distinct(s, v + done * s->d, m);
+            *ls = l1s_stream_push(s->st, m, v + done * s->d);
+            s->pushed += m;
+            done += m;
+            if (*ls != L1S_OK)
+                return CLI_OK;
+        }
         if (s->delivered > flushed) {
             cli_out_flush(out); /* what is finished reaches the reader now */
             flushed = s->delivered;
@@ -337,8 +359,10 @@ static int fit_stream(const cli_opts *o, cli_format ofmt, cli_out *out, cli_prog
     s->o = o;
     l1s_status ls = L1S_OK;
     int rc = stream_open(s, ofmt, out, prog);
-    if (rc == CLI_OK)
+    if (rc == CLI_OK) {
+        cli_reader_hold(s->r);
         rc = stream_pump(s, out, &ls);
+    }
     if (rc == CLI_OK && ls == L1S_OK && s->pushed == 0) {
         no_data(s);
         rc = CLI_INPUT;

@@ -93,6 +93,8 @@ static const char *sep_name(char sep)
 static int bad_field(const cli_csv_ctx *c, size_t lineno, size_t field, const char *fs,
                      const char *fe)
 {
+    if (c->quiet)
+        return CLI_INPUT;
     char tok[64];
     cli_token(fs, (size_t)(fe - fs), tok);
     int mixed = 0;
@@ -110,6 +112,8 @@ static int bad_field(const cli_csv_ctx *c, size_t lineno, size_t field, const ch
 static int not_finite(const cli_csv_ctx *c, size_t lineno, size_t field, const char *fs,
                       const char *fe)
 {
+    if (c->quiet)
+        return CLI_INPUT;
     char tok[64];
     const char *q = fs + (fs < fe && (*fs == '+' || *fs == '-'));
     cli_token(fs, (size_t)(fe - fs), tok);
@@ -130,7 +134,8 @@ int cli_csv_row(const cli_csv_ctx *c, size_t lineno, const char *ls, const char 
         if (sep == WS && p == le)
             break;
         if (p == le || *p == sep) {
-            cli_error_at(c->name, lineno, k + 1, "empty field");
+            if (!c->quiet)
+                cli_error_at(c->name, lineno, k + 1, "empty field");
             return CLI_INPUT;
         }
         if (k == c->expect)
@@ -149,6 +154,8 @@ int cli_csv_row(const cli_csv_ctx *c, size_t lineno, const char *ls, const char 
         if (sep != WS)
             p++; /* field_end stopped at the separator */
     }
+    if ((k != c->expect || p != le) && c->quiet)
+        return CLI_INPUT;
     if (k != c->expect || p != le) {
         size_t found = cli_csv_fields(ls, le, sep);
         size_t col = found > c->expect ? c->expect + 1 : found + 1;

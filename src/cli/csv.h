@@ -25,6 +25,7 @@ typedef struct cli_csv_ctx {
     size_t expect;      /* fields per row */
     size_t expect_line; /* the line that set it */
     int expect_header;  /* ... and whether that line is the header */
+    int quiet;          /* cli_csv_row only checks: no message */
 } cli_csv_ctx;
 
 /* 1 for a line with content (not blank, not a # comment). */
@@ -34,7 +35,8 @@ char cli_csv_sep(const char *ls, const char *le);
 /* Number of fields of a line split by sep. */
 size_t cli_csv_fields(const char *ls, const char *le, char sep);
 /* Parses the data row [ls, le) (line lineno) into out[0..c->expect), or
- * prints why not and returns CLI_INPUT. Reads nothing outside [ls, le). */
+ * prints why not (unless c->quiet) and returns CLI_INPUT. Reads nothing
+ * outside [ls, le). */
 int cli_csv_row(const cli_csv_ctx *c, size_t lineno, const char *ls, const char *le, double *out);
 /* The names of a header row split by sep; with decide, only if none of its
  * fields is a number (else *names = NULL: the line is data). Returns CLI_OK

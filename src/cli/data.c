@@ -63,7 +63,8 @@ char **cli_column_names(const cli_opts *o, char *const *header, size_t dim)
 int cli_data_load(const cli_opts *o, cli_data *dt, cli_progress *prog)
 {
     memset(dt, 0, sizeof *dt);
-    int rc = cli_table_read(o, o->input, &dt->t, prog);
+    /* The first error in input order: a failing point before a bad row. */
+    int rc = cli_table_read_first(o, o->input, &dt->t, prog, cli_table_point_earlier, o);
     if (rc != CLI_OK)
         return rc;
     cli_table *t = &dt->t;

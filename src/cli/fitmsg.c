@@ -112,6 +112,21 @@ static size_t table_line(const void *ctx, size_t point)
     return point < t->rows && t->line ? t->line[point] : 0;
 }
 
+int cli_table_point_earlier(const void *opts, const cli_table *t, size_t rows)
+{
+    const cli_opts *o = opts;
+    if (o->functional || o->closed || o->method != CLI_METHOD_LOCAL || rows < 2)
+        return -1;
+    l1s_options lib;
+    cli_lib_options(o, &lib);
+    l1s_status st;
+    size_t at;
+    if (!cli_first_point_error(&lib, rows, t->cols, t->v, &st, &at) || st == L1S_OK || at >= rows)
+        return -1;
+    cli_where w = {t->name, t->binary, table_line, t};
+    return cli_point_failed(&w, st, at);
+}
+
 int cli_data_point_failed(const cli_opts *o, const cli_data *dt, l1s_status st,
                           const l1s_report *rep)
 {

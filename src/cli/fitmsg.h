@@ -41,7 +41,14 @@ int cli_first_point_error(const l1s_options *lib, size_t n, size_t d, const doub
 
 struct cli_opts;
 struct cli_data;
+struct cli_table;
 struct l1s_report;
+
+/* The cli_table_earlier of an open parametric local fit (opts: its
+ * cli_opts): the first failing point among rows [0, rows) of t, reported,
+ * or -1. So a batch fit names a duplicate before a bad row, as a stream
+ * that meets the rows in order does. */
+int cli_table_point_earlier(const void *opts, const struct cli_table *t, size_t rows);
 
 /* cli_point_failed for a batch fit of a loaded table: a parametric fit's
  * failure at a point, located first in input order (as a stream would);

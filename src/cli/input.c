@@ -63,6 +63,14 @@ struct cli_reader {
     uint64_t data_start;
     size_t cols;
     int failed; /* an error was reported: the reader delivers nothing more */
+    /* A bad row or value held back (cli_reader_hold): its data row and
+     * what its message needs. */
+    int hold, held;
+    uint64_t held_row;
+    const char *held_ls, *held_le; /* CSV: the line, still in buf */
+    size_t held_line;
+    size_t held_col; /* binary: the value's column, and the value */
+    double held_v;
     double *vals;
     size_t *lines;
     size_t vcap; /* rows */
@@ -274,6 +282,29 @@ static int csv_open(cli_reader *r)
     return CLI_OK;
 }
 
+static int not_finite(const cli_reader *r, uint64_t record, size_t col, double v);
+
+/* The message of the bad row or value at r->held_*. */
+static int report_row(cli_reader *r)
+{
+    r->held = 0;
+    if (r->fmt != CLI_FMT_CSV)
+        return not_finite(r, r->held_row, r->held_col, r->held_v);
+    r->pc.quiet = 0;
+    int rc = cli_csv_row(&r->pc, r->held_line, r->held_ls, r->held_le, r->vals);
+    r->pc.quiet = 1;
+    return rc == CLI_OK ? CLI_INTERNAL : CLI_INPUT;
+}
+
+/* A bad row or value at r->held_*: reported now, or held back. */
+static int hold_or_report(cli_reader *r)
+{
+    if (!r->hold)
+        return report_row(r);
+    r->held = 1;
+    return CLI_INPUT;
+}
+
 static int csv_next(cli_reader *r, size_t *rows)
 {
     size_t k = 0, cols = r->cols;
@@ -285,17 +316,32 @@ static int csv_next(cli_reader *r, size_t *rows)
         *rows = 0;
         return CLI_OK;
     }
+    r->pc.quiet = 1; /* a bad row is reported after the good rows before it */
     for (;;) {
         /* Every complete line now in the buffer, without reading more. */
         const char *s, *e;
-        size_t no;
+        size_t no, beg = r->beg, lineno = r->lineno;
         int got;
         while ((got = csv_line(r, 0, &s, &e, &no)) > 0) {
             if (grow_rows(r, k + 1) < 0)
                 return nomem(r);
-            if (cli_csv_row(&r->pc, no, s, e, r->vals + k * cols) != CLI_OK)
-                return CLI_INPUT;
+            if (cli_csv_row(&r->pc, no, s, e, r->vals + k * cols) != CLI_OK) {
+                if (k > 0) {
+                    /* The good rows now, the bad one next time (the line
+                     * is read again: the buffer was not refilled). */
+                    r->beg = r->scanned = beg;
+                    r->lineno = lineno;
+                    break;
+                }
+                r->held_row = r->records;
+                r->held_ls = s;
+                r->held_le = e;
+                r->held_line = no;
+                return hold_or_report(r);
+            }
             r->lines[k++] = no;
+            beg = r->beg;
+            lineno = r->lineno;
         }
         if (got < 0)
             return CLI_INPUT;
@@ -305,6 +351,7 @@ static int csv_next(cli_reader *r, size_t *rows)
             return CLI_INPUT;
     }
     *rows = k;
+    r->records += k;
     return CLI_OK;
 }
 
@@ -471,7 +518,10 @@ static int binary_next(cli_reader *r, size_t *rows)
         uint64_t rest;
         if (!r->regular && (skip_rest(r, &rest) < 0 || check_size(r, rest) != CLI_OK))
             return CLI_INPUT;
-        return not_finite(r, r->records, bad, v);
+        r->held_row = r->records;
+        r->held_col = bad;
+        r->held_v = v;
+        return hold_or_report(r);
     }
     if (bad < avail * r->cols)
         avail = bad / r->cols; /* the good records now, the bad one next time */
@@ -623,6 +673,21 @@ int cli_reader_next(cli_reader *r, const double **v, const size_t **lines, size_
     return rc;
 }
 
+void cli_reader_hold(cli_reader *r)
+{
+    r->hold = 1;
+}
+
+size_t cli_reader_held_row(const cli_reader *r)
+{
+    return r->held ? (size_t)r->held_row : SIZE_MAX;
+}
+
+int cli_reader_report_held(cli_reader *r)
+{
+    return r->held ? report_row(r) : CLI_INPUT;
+}
+
 int cli_reader_drain(cli_reader *r)
 {
     for (;;) {
@@ -674,13 +739,16 @@ static int map_binary_file(cli_reader *r, cli_table *t, size_t rows)
     return 1;
 }
 
-/* The first value of t that is not finite, reported. */
-static int check_finite(const cli_reader *r, const cli_table *t)
+/* The first value of t that is not finite, reported (or held). */
+static int check_finite(cli_reader *r, const cli_table *t)
 {
     size_t bad = first_not_finite(t->v, t->rows * t->cols);
     if (bad == t->rows * t->cols)
         return CLI_OK;
-    return not_finite(r, bad / t->cols, bad % t->cols, t->v[bad]);
+    r->held_row = bad / t->cols;
+    r->held_col = bad % t->cols;
+    r->held_v = t->v[bad];
+    return hold_or_report(r);
 }
 
 /* A binary regular file (its size checked by the open) straight into
@@ -725,11 +793,19 @@ static int read_binary_file(cli_reader *r, cli_table *t)
 
 int cli_table_read(const cli_opts *o, const char *path, cli_table *t, cli_progress *prog)
 {
+    return cli_table_read_first(o, path, t, prog, NULL, NULL);
+}
+
+int cli_table_read_first(const cli_opts *o, const char *path, cli_table *t, cli_progress *prog,
+                         cli_table_earlier earlier, const void *ctx)
+{
     memset(t, 0, sizeof *t);
     cli_reader *r;
     int rc = cli_reader_open(&r, o, path, prog);
     if (rc != CLI_OK)
         return rc;
+    if (earlier)
+        cli_reader_hold(r);
     t->name = r->name;
     t->binary = r->fmt != CLI_FMT_CSV;
     t->cols = r->cols;
@@ -784,6 +860,11 @@ int cli_table_read(const cli_opts *o, const char *path, cli_table *t, cli_progre
         t->rows += rows;
     }
 done:
+    if (rc == CLI_INPUT && r->held) {
+        /* A bad row: an error that earlier() finds before it comes first. */
+        int e = earlier(ctx, t, (size_t)r->held_row);
+        rc = e >= 0 ? e : report_row(r);
+    }
     if (t->binary && t->rows == 0)
         t->cols = 0; /* a stream's width is known before its end: the same as a file's */
     cli_reader_close(r);

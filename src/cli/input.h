@@ -37,6 +37,16 @@ uint64_t cli_reader_size(const cli_reader *r);
  * mismatch is reported first, as it is for a file. */
 int cli_reader_next(cli_reader *r, const double **v, const size_t **lines, size_t *first,
                     size_t *rows);
+/* From now on, a bad data row (CSV) or value (binary) is not reported:
+ * cli_reader_next returns CLI_INPUT and cli_reader_held_row names the row,
+ * so that the caller can report an error it finds before that row first,
+ * or cli_reader_report_held the row's own message. Errors that are not
+ * about one row (header, size, reading) are reported as always. */
+void cli_reader_hold(cli_reader *r);
+/* The data row (from 0) of the held error, SIZE_MAX if none. */
+size_t cli_reader_held_row(const cli_reader *r);
+/* Prints the held error's message; CLI_INPUT. */
+int cli_reader_report_held(cli_reader *r);
 /* Reads the rest of the input and reports its first error, as reading it
  * all would (for a stream that stopped early on another error, so that it
  * names the error a batch read names first). CLI_OK when the rest is
@@ -67,6 +77,14 @@ typedef struct cli_table {
 
 /* Reads a whole input (see cli_reader_open). */
 int cli_table_read(const cli_opts *o, const char *path, cli_table *t, cli_progress *prog);
+/* An error before data row `rows` of t (whose rows [0, rows) are read):
+ * reported, with its exit status, or -1 when there is none. */
+typedef int (*cli_table_earlier)(const void *ctx, const cli_table *t, size_t rows);
+/* cli_table_read, but at a bad row or value, earlier(ctx, t, row) first
+ * looks for an error before it, which is then the one reported (the first
+ * error in input order). */
+int cli_table_read_first(const cli_opts *o, const char *path, cli_table *t, cli_progress *prog,
+                         cli_table_earlier earlier, const void *ctx);
 void cli_table_free(cli_table *t);
 /* Frees values that came from a table (v, with its map if any). */
 void cli_values_free(double *v, void *map, size_t map_len);
