@@ -528,7 +528,50 @@ static double piece_length(const l1s_curve *cv, size_t seg, double a, double b, 
     return l1s_mul_pow2(geom_length(&sg, a, b, 0.0), sg.e);
 }
 
+/* body(ctx, c, scratch) for the chunks c of [0, nc) on a team of `team`
+ * threads, each with its geometry scratch; dynamic: rough segments need
+ * more panels than smooth ones. -1 when a scratch could not be had. */
+typedef void (*chunk_fn)(void *ctx, size_t c, double *scratch);
+
+static int each_chunk(const l1s_curve *cv, size_t nc, int team, chunk_fn body, void *ctx)
+{
+    atomic_int nomem; /* shared, not a reduction (see l1s_curve_from_derivs) */
+    atomic_init(&nomem, 0);
+    l1s_curve_sync_release();
+#pragma omp parallel num_threads(team) if (team > 1)
+    {
+        l1s_curve_sync_acquire();
+        double local[3 * L1S_HERMITE_MAX_ROW];
+        double *scratch = geom_scratch(cv, local, sizeof local / sizeof local[0]);
+        if (!scratch)
+            atomic_store_explicit(&nomem, 1, memory_order_relaxed);
+#pragma omp for schedule(dynamic, 1) nowait
+        for (size_t c = 0; c < nc; c++)
+            if (scratch)
+                body(ctx, c, scratch);
+        if (scratch != local)
+            free(scratch);
+        l1s_curve_sync_release();
+    }
+    l1s_curve_sync_acquire();
+    return atomic_load(&nomem) ? -1 : 0;
+}
+
 #define TABLE_CHUNK 512
+
+typedef struct table_job {
+    const l1s_curve *cv;
+    double *len, *part;
+} table_job;
+
+static void table_chunk(void *ctx, size_t c, double *scratch)
+{
+    const table_job *j = ctx;
+    size_t nseg = j->cv->nseg;
+    size_t hi = (c + 1) * TABLE_CHUNK < nseg ? (c + 1) * TABLE_CHUNK : nseg;
+    for (size_t i = c * TABLE_CHUNK; i < hi; i++)
+        j->len[i] = full_length(j->cv, i, scratch, j->part + 3 * i);
+}
 
 static l1s_status get_table(const l1s_curve *cv, const l1s_length_table **out)
 {
@@ -555,32 +598,8 @@ static l1s_status get_table(const l1s_curve *cv, const l1s_length_table **out)
     lt->cum = cum;
     lt->part = part;
     size_t nc = (nseg + TABLE_CHUNK - 1) / TABLE_CHUNK;
-    int team = l1s_curve_team(nseg * 8);
-    atomic_int nomem; /* shared, not a reduction (see l1s_curve_from_derivs) */
-    atomic_init(&nomem, 0);
-    l1s_curve_sync_release();
-#pragma omp parallel num_threads(team) if (team > 1)
-    {
-        l1s_curve_sync_acquire();
-        double local[3 * L1S_HERMITE_MAX_ROW];
-        double *scratch = geom_scratch(cv, local, sizeof local / sizeof local[0]);
-        if (!scratch)
-            atomic_store_explicit(&nomem, 1, memory_order_relaxed);
-            /* Dynamic: rough segments need more panels than smooth ones. */
-#pragma omp for schedule(dynamic, 1) nowait
-        for (size_t c = 0; c < nc; c++) {
-            if (!scratch)
-                continue;
-            size_t hi = (c + 1) * TABLE_CHUNK < nseg ? (c + 1) * TABLE_CHUNK : nseg;
-            for (size_t i = c * TABLE_CHUNK; i < hi; i++)
-                len[i] = full_length(cv, i, scratch, part + 3 * i);
-        }
-        if (scratch != local)
-            free(scratch);
-        l1s_curve_sync_release();
-    }
-    l1s_curve_sync_acquire();
-    if (atomic_load(&nomem)) {
+    table_job job = {cv, len, part};
+    if (each_chunk(cv, nc, l1s_curve_team(nseg * 8), table_chunk, &job) < 0) {
         free(len);
         free(cum);
         free(part);
@@ -869,38 +888,32 @@ static void note_bad(atomic_size_t *first, size_t k)
 
 #define PARAM_CHUNK 256
 
+typedef struct params_job {
+    const l1s_curve *cv;
+    const l1s_length_table *lt;
+    size_t count;
+    const double *s;
+    double *t;
+    atomic_size_t *first;
+} params_job;
+
+static void params_chunk(void *ctx, size_t c, double *scratch)
+{
+    const params_job *j = ctx;
+    size_t lo = c * PARAM_CHUNK, hi = lo + PARAM_CHUNK < j->count ? lo + PARAM_CHUNK : j->count;
+    size_t f = params_range(j->cv, j->lt, lo, hi, j->s, j->t, scratch);
+    if (f)
+        note_bad(j->first, f - 1);
+}
+
 static l1s_status params_at(const l1s_curve *cv, const l1s_length_table *lt, size_t count,
                             const double *s, double *t, size_t *bad_index)
 {
     atomic_size_t first;
     atomic_init(&first, SIZE_MAX);
     size_t nc = (count + PARAM_CHUNK - 1) / PARAM_CHUNK;
-    int team = l1s_curve_team(count * 16);
-    atomic_int nomem; /* shared, not a reduction (see l1s_curve_from_derivs) */
-    atomic_init(&nomem, 0);
-    l1s_curve_sync_release();
-#pragma omp parallel num_threads(team) if (team > 1)
-    {
-        l1s_curve_sync_acquire();
-        double local[3 * L1S_HERMITE_MAX_ROW];
-        double *scratch = geom_scratch(cv, local, sizeof local / sizeof local[0]);
-        if (!scratch)
-            atomic_store_explicit(&nomem, 1, memory_order_relaxed);
-#pragma omp for schedule(dynamic, 1) nowait
-        for (size_t c = 0; c < nc; c++) {
-            if (!scratch)
-                continue;
-            size_t lo = c * PARAM_CHUNK, hi = lo + PARAM_CHUNK < count ? lo + PARAM_CHUNK : count;
-            size_t f = params_range(cv, lt, lo, hi, s, t, scratch);
-            if (f)
-                note_bad(&first, f - 1);
-        }
-        if (scratch != local)
-            free(scratch);
-        l1s_curve_sync_release();
-    }
-    l1s_curve_sync_acquire();
-    if (atomic_load(&nomem))
+    params_job job = {cv, lt, count, s, t, &first};
+    if (each_chunk(cv, nc, l1s_curve_team(count * 16), params_chunk, &job) < 0)
         return L1S_ERR_NOMEM;
     size_t k = atomic_load(&first);
     if (k != SIZE_MAX) {

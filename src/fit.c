@@ -285,6 +285,21 @@ static void spread_repeat(const prep *p, double *deriv)
     }
 }
 
+/* A fit after its preparation (status st): the engine, the closing row,
+ * the report; frees p. */
+static l1s_status fit_prepared(prep *p, l1s_status st, l1s_method_fn method, void *ctx,
+                               double *deriv, l1s_report *report)
+{
+    if (st == L1S_OK && !deriv)
+        st = l1s_fail(report, L1S_ERR_NULL, 0, 0);
+    if (st == L1S_OK && (st = run_engine(p, method, ctx, deriv, report)) == L1S_OK) {
+        spread_repeat(p, deriv);
+        l1s_report_ok(report, p->rows);
+    }
+    prep_free(p);
+    return st;
+}
+
 l1s_status l1s_fit_functional_with(size_t n, size_t m, const double *x, const double *y,
                                    const l1s_options *options, l1s_method_fn method, void *ctx,
                                    double *deriv, l1s_report *report)
@@ -292,14 +307,7 @@ l1s_status l1s_fit_functional_with(size_t n, size_t m, const double *x, const do
     prep p;
     l1s_report_init(report);
     l1s_status st = prepare_functional(n, m, x, y, options, report, &p);
-    if (st == L1S_OK && !deriv)
-        st = l1s_fail(report, L1S_ERR_NULL, 0, 0);
-    if (st == L1S_OK && (st = run_engine(&p, method, ctx, deriv, report)) == L1S_OK) {
-        spread_repeat(&p, deriv);
-        l1s_report_ok(report, p.rows);
-    }
-    prep_free(&p);
-    return st;
+    return fit_prepared(&p, st, method, ctx, deriv, report);
 }
 
 l1s_status l1s_fit_functional(size_t n, size_t m, const double *x, const double *y,
@@ -315,14 +323,7 @@ l1s_status l1s_fit_curve_with(size_t n, size_t d, const double *points, const do
     prep p;
     l1s_report_init(report);
     l1s_status st = prepare_curve(n, d, points, u, options, report, u_out, &p);
-    if (st == L1S_OK && !deriv)
-        st = l1s_fail(report, L1S_ERR_NULL, 0, 0);
-    if (st == L1S_OK && (st = run_engine(&p, method, ctx, deriv, report)) == L1S_OK) {
-        spread_repeat(&p, deriv);
-        l1s_report_ok(report, p.rows);
-    }
-    prep_free(&p);
-    return st;
+    return fit_prepared(&p, st, method, ctx, deriv, report);
 }
 
 l1s_status l1s_fit_curve(size_t n, size_t d, const double *points, const double *u,
