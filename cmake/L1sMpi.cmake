@@ -25,12 +25,12 @@ l1s_target_flags(l1spline_mpi)
 add_library(l1spline::mpi ALIAS l1spline_mpi)
 
 # The program: MPI-IO reader and writer, and the option parser, .npy header
-# parser and diagnostics of the single-process program (the same options,
-# the same messages).
+# parser, fit-failure messages and diagnostics of the single-process
+# program (the same options, the same messages).
 file(GLOB L1S_MPI_CLI_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/mpi/cli/*.c")
 add_executable(l1spline-mpi ${L1S_MPI_CLI_SOURCES} "${PROJECT_SOURCE_DIR}/src/cli/opts.c"
   "${PROJECT_SOURCE_DIR}/src/cli/diag.c" "${PROJECT_SOURCE_DIR}/src/cli/num.c"
-  "${PROJECT_SOURCE_DIR}/src/cli/npy.c")
+  "${PROJECT_SOURCE_DIR}/src/cli/npy.c" "${PROJECT_SOURCE_DIR}/src/cli/fitmsg.c")
 target_include_directories(l1spline-mpi PRIVATE "${PROJECT_SOURCE_DIR}/src"
   "${PROJECT_SOURCE_DIR}/src/cli")
 target_link_libraries(l1spline-mpi PRIVATE l1spline_mpi l1spline_shared m)

@@ -198,19 +198,8 @@ int cli_fit_failed(const cli_opts *o, const cli_data *dt, l1s_status st, const l
                   o->command, cli_method_name(o->method), status, iterations);
         return CLI_INTERNAL;
     }
-    case L1S_ERR_NOMEM:
-    case L1S_ERR_THREAD:
-    case L1S_ERR_OVERFLOW:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
-    case L1S_ERR_ORDER:
-    case L1S_ERR_ARG:
-    case L1S_ERR_DIM:
-        cli_error("%s: %s", o->command, l1s_status_message(st));
-        return CLI_INPUT;
     default:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
+        return cli_fit_other_failed(o->command, st);
     }
     cli_table_error(t, i, CLI_NO_COL, "fit failed: %s", l1s_status_message(st));
     return CLI_INPUT;

@@ -80,6 +80,20 @@ int cli_point_failed(const cli_where *w, l1s_status st, size_t index)
     }
 }
 
+int cli_fit_other_failed(const char *command, l1s_status st)
+{
+    switch (st) {
+    case L1S_ERR_ORDER:
+    case L1S_ERR_ARG:
+    case L1S_ERR_DIM:
+        cli_error("%s: %s", command, l1s_status_message(st));
+        return CLI_INPUT;
+    default: /* memory, threads, sizes, and what is not foreseen */
+        cli_error("fit failed: %s", l1s_status_message(st));
+        return CLI_INTERNAL;
+    }
+}
+
 static int ignore_point(void *user, size_t index, double u, const double *derivs)
 {
     (void)user, (void)index, (void)u, (void)derivs;

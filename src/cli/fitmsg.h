@@ -32,6 +32,11 @@ const char *cli_where_text(const cli_where *w, size_t point, char buf[48]);
  * status, or -1 when st is not about one point (the caller words it). */
 int cli_point_failed(const cli_where *w, l1s_status st, size_t index);
 
+/* The message of a fit that failed with st for a reason not about the
+ * input's values (the options, memory, threads, sizes): "COMMAND: ..." and
+ * CLI_INPUT for an option, else "fit failed: ..." and CLI_INTERNAL. */
+int cli_fit_other_failed(const char *command, l1s_status st);
+
 /* The first failing point in input order of an open parametric local fit
  * of the n x d points p with options lib, found by the library's stream
  * (which meets the points in order, as a streamed fit does): *st and

@@ -22,6 +22,7 @@
 
 #include <mpi.h>
 
+#include "fitmsg.h"
 #include "l1spline/l1spline_mpi.h"
 #include "mpi_cli.h"
 
@@ -466,6 +467,14 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
     int rc = fit_status(st);
     if (R->rank != 0)
         return rc;
+    /* A duplicate, or a parametric fit's failure at a point (a lost chord,
+     * an overflow): fitmsg.c's words. */
+    if (!o->functional || st == L1S_ERR_DUPLICATE) {
+        cli_where at = {R->name, 1, NULL, NULL};
+        int point_rc = cli_point_failed(&at, st, (size_t)i);
+        if (point_rc >= 0)
+            return point_rc;
+    }
     switch (st) {
     case L1S_ERR_NOT_INCREASING:
         if (o->functional && i > 0) {
@@ -477,14 +486,7 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
         }
         break;
     case L1S_ERR_DUPLICATE:
-        if (i > 0) {
-            cli_error_rec(R->name, (size_t)i, CLI_NO_COL,
-                          "duplicate point: equal to the previous point %s (use "
-                          "--drop-duplicates to drop it)",
-                          where(i - 1, w));
-            return CLI_INPUT;
-        }
-        break;
+        break; /* at point 0: below */
     case L1S_ERR_PERIOD: {
         size_t c = rep->column < m ? rep->column : 0;
         read_one(R, n - 1, ri);
@@ -510,19 +512,8 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
         cli_error_rec(R->name, (size_t)i, rep->column < m ? first + rep->column : CLI_NO_COL,
                       "not a finite number");
         return CLI_INPUT;
-    case L1S_ERR_NOMEM:
-    case L1S_ERR_THREAD:
-    case L1S_ERR_OVERFLOW:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
-    case L1S_ERR_ORDER:
-    case L1S_ERR_ARG:
-    case L1S_ERR_DIM:
-        cli_error("%s: %s", o->command, l1s_status_message(st));
-        return CLI_INPUT;
     default:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
+        return cli_fit_other_failed(o->command, st);
     }
     cli_error_rec(R->name, (size_t)i, CLI_NO_COL, "fit failed: %s", l1s_status_message(st));
     return rc;
