@@ -1,6 +1,8 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* Test support for the spline object (see curve_ref.h). */
 #include "curve_ref.h"
+#include "geom_ref.h"
+#include "l1spline/l1spline.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -138,28 +140,25 @@ void curve_poly_data(int deg, const double *coef, double center, double scale, s
                     deg, coef + c * (size_t)(deg + 1), center, scale, u[i], j);
 }
 
-/* Gauss-Legendre nodes and weights on [-1, 1] (m points), Newton on P_m. */
-static void gl_rule(int m, long double *x, long double *w)
+l1s_curve *curve_walk_fit(curve_rng *r, size_t n, size_t d, int order, int closed, double offset)
 {
-    const long double pi = 3.141592653589793238462643383279502884L;
-    for (int i = 0; i < m; i++) {
-        long double z = cosl(pi * (i + 0.75L) / (m + 0.5L)), dp = 1.0L;
-        for (int it = 0; it < 100; it++) {
-            long double p0 = 1.0L, p1 = z;
-            for (int k = 2; k <= m; k++) {
-                long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = m * (z * p1 - p0) / (z * z - 1.0L);
-            long double dz = p1 / dp;
-            z -= dz;
-            if (fabsl(dz) < 1e-19L)
-                break;
-        }
-        x[i] = z;
-        w[i] = 2.0L / ((1.0L - z * z) * dp * dp);
-    }
+    double *pts = malloc((n * d > 0 ? n * d : 1) * sizeof(double));
+    if (!pts)
+        return NULL;
+    for (size_t c = 0; c < d; c++)
+        pts[c] = offset + curve_rng_uniform(r, -1, 1);
+    for (size_t i = 1; i < n; i++)
+        for (size_t c = 0; c < d; c++)
+            pts[i * d + c] = pts[(i - 1) * d + c] + curve_rng_uniform(r, -1, 1);
+    l1s_options o;
+    l1s_options_init(&o);
+    o.order = order;
+    o.closed = closed;
+    l1s_curve *cv = NULL;
+    if (l1s_curve_fit(&cv, n, d, pts, NULL, &o, NULL) != L1S_OK)
+        cv = NULL;
+    free(pts);
+    return cv;
 }
 
 #define REF_GL 20
@@ -217,7 +216,7 @@ long double curve_ref_length(int order, size_t n, size_t d, const double *u, con
                              int closed, double period_end, double t0, double t1, int panels)
 {
     long double gx[REF_GL], gw[REF_GL];
-    gl_rule(REF_GL, gx, gw);
+    geom_gauss_rule_ld(REF_GL, gx, gw);
     size_t nseg = closed ? n : n - 1, k2 = (size_t)(2 * order + 2);
     long double *coef = malloc(d * k2 * sizeof(long double));
     long double total = 0.0L;

@@ -25,6 +25,13 @@ uint64_t curve_rng_next(curve_rng *r);
 /* Uniform in [lo, hi). */
 double curve_rng_uniform(curve_rng *r, double lo, double hi);
 
+struct l1s_curve;
+/* The fit (order, closed, other options the defaults) of a random walk of
+ * n points in R^d from offset + U(-1, 1) by steps U(-1, 1); NULL if it
+ * fails. */
+struct l1s_curve *curve_walk_fit(curve_rng *r, size_t n, size_t d, int order, int closed,
+                                 double offset);
+
 /* Random Hermite data: n knots, du in [du_lo, du_hi], u_0 = u0; D^0 a random
  * walk with steps in [-1, 1] per coordinate from offset; D^j (j >= 1) in
  * [-1, 1], times j! / h^j if balanced (h: the local knot spacing), as a fit

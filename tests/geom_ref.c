@@ -4,26 +4,41 @@
 #include <math.h>
 #include <stdlib.h>
 
-void geom_gauss_rule(int m, double *x, double *w)
+/* Node i of the m-point rule on [-1, 1] and its weight: Newton on P_m. */
+static void gauss_node(int m, int i, long double *x, long double *w)
 {
     const long double pi = 3.141592653589793238462643383279502884L;
-    for (int i = 0; i < m; i++) {
-        long double z = cosl(pi * (i + 0.75L) / (m + 0.5L)), dp = 1.0L;
-        for (int it = 0; it < 100; it++) {
-            long double p0 = 1.0L, p1 = z;
-            for (int k = 2; k <= m; k++) {
-                long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = m * (z * p1 - p0) / (z * z - 1.0L);
-            long double dz = p1 / dp;
-            z -= dz;
-            if (fabsl(dz) < 1e-19L)
-                break;
+    long double z = cosl(pi * (i + 0.75L) / (m + 0.5L)), dp = 1.0L;
+    for (int it = 0; it < 100; it++) {
+        long double p0 = 1.0L, p1 = z;
+        for (int k = 2; k <= m; k++) {
+            long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+            p0 = p1;
+            p1 = p2;
         }
+        dp = m * (z * p1 - p0) / (z * z - 1.0L);
+        long double dz = p1 / dp;
+        z -= dz;
+        if (fabsl(dz) < 1e-19L)
+            break;
+    }
+    *x = z;
+    *w = 2.0L / ((1.0L - z * z) * dp * dp);
+}
+
+void geom_gauss_rule_ld(int m, long double *x, long double *w)
+{
+    for (int i = 0; i < m; i++)
+        gauss_node(m, i, &x[i], &w[i]);
+}
+
+void geom_gauss_rule(int m, double *x, double *w)
+{
+    for (int i = 0; i < m; i++) {
+        long double z, wz;
+        gauss_node(m, i, &z, &wz);
         x[i] = (double)(0.5L * (1.0L - z));
-        w[i] = (double)(1.0L / ((1.0L - z * z) * dp * dp));
+        w[i] = (double)(0.5L * wz);
     }
 }
 

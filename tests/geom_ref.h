@@ -13,6 +13,8 @@
 
 /* Nodes x and weights w of the m-point Gauss-Legendre rule on [0, 1]. */
 void geom_gauss_rule(int m, double *x, double *w);
+/* The same on [-1, 1], in long double. */
+void geom_gauss_rule_ld(int m, long double *x, long double *w);
 
 /* The B-spline of degree p with knots (nknots) and control points ctrl
  * (nctrl x d) at t in [knots[p], knots[nknots - p - 1]]: the sum of the

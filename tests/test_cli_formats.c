@@ -13,17 +13,12 @@
 
 enum { N = 1500, D = 3, K = 2, COLS = 1 + (K + 1) * D };
 
-static double *pts; /* N x D */
-static double u_ref[N], d_ref[K * N * D];
+static double *pts;    /* N x D */
+static tc_fit_ref fit; /* the oracle: the library's fit of pts */
 
-/* The fit's row r, column c, as the library computes it. */
 static double ref(size_t r, size_t c)
 {
-    if (c == 0)
-        return u_ref[r];
-    c--;
-    size_t j = c / D, q = c % D;
-    return j == 0 ? pts[r * D + q] : d_ref[(j - 1) * N * D + r * D + q];
+    return tc_fit_ref_at(&fit, r, c);
 }
 
 static int group_setup(void **state)
@@ -31,14 +26,12 @@ static int group_setup(void **state)
     if (tc_setup(state) != 0)
         return -1;
     pts = tc_walk(N, D);
-    l1s_options o;
-    l1s_options_init(&o);
-    o.order = K;
-    return l1s_fit_curve(N, D, pts, NULL, &o, u_ref, d_ref, NULL) == L1S_OK ? 0 : -1;
+    return tc_fit_ref_init(&fit, N, D, K, pts);
 }
 
 static int group_teardown(void **state)
 {
+    tc_fit_ref_free(&fit);
     free(pts);
     return tc_teardown(state);
 }

@@ -339,6 +339,42 @@ static inline double *tc_walk(size_t n, size_t d)
     return p;
 }
 
+/* What `l1spline fit --order k` writes for n x d points, as the library
+ * computes it: row r, column c (u, then D^0 = the points, D^1..D^k). */
+typedef struct tc_fit_ref {
+    size_t n, d;
+    const double *pts;
+    double *u, *deriv;
+} tc_fit_ref;
+
+/* 0, or -1 when the fit fails. */
+static inline int tc_fit_ref_init(tc_fit_ref *f, size_t n, size_t d, int k, const double *pts)
+{
+    l1s_options o;
+    l1s_options_init(&o);
+    o.order = k;
+    *f = (tc_fit_ref){n, d, pts, malloc(n * sizeof(double)),
+                      malloc((size_t)k * n * d * sizeof(double))};
+    return f->u && f->deriv && l1s_fit_curve(n, d, pts, NULL, &o, f->u, f->deriv, NULL) == L1S_OK
+               ? 0
+               : -1;
+}
+
+static inline double tc_fit_ref_at(const tc_fit_ref *f, size_t r, size_t c)
+{
+    if (c == 0)
+        return f->u[r];
+    c--;
+    size_t j = c / f->d, q = c % f->d;
+    return j == 0 ? f->pts[r * f->d + q] : f->deriv[(j - 1) * f->n * f->d + r * f->d + q];
+}
+
+static inline void tc_fit_ref_free(tc_fit_ref *f)
+{
+    free(f->u);
+    free(f->deriv);
+}
+
 /* ---- CSV back ---- */
 
 typedef struct tc_table {

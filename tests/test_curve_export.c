@@ -30,19 +30,8 @@ static double *xmalloc(size_t count)
 /* A fitted curve through a random walk of n points in R^d. */
 static l1s_curve *fitted_curve(curve_rng *r, size_t n, size_t d, int order, int closed)
 {
-    double *pts = xmalloc(n * d);
-    for (size_t c = 0; c < d; c++)
-        pts[c] = curve_rng_uniform(r, -1, 1);
-    for (size_t i = 1; i < n; i++)
-        for (size_t c = 0; c < d; c++)
-            pts[i * d + c] = pts[(i - 1) * d + c] + curve_rng_uniform(r, -1, 1);
-    l1s_options o;
-    l1s_options_init(&o);
-    o.order = order;
-    o.closed = closed;
-    l1s_curve *cv = NULL;
-    assert_int_equal(l1s_curve_fit(&cv, n, d, pts, NULL, &o, NULL), L1S_OK);
-    free(pts);
+    l1s_curve *cv = curve_walk_fit(r, n, d, order, closed, 0.0);
+    assert_non_null(cv);
     return cv;
 }
 

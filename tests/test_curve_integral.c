@@ -88,19 +88,8 @@ static void reference_integral(const l1s_curve *cv, double t0, double t1, double
 static l1s_curve *fitted_curve(curve_rng *r, size_t n, size_t d, int order, int closed,
                                double offset)
 {
-    double *pts = xmalloc(n * d);
-    for (size_t c = 0; c < d; c++)
-        pts[c] = offset + curve_rng_uniform(r, -1, 1);
-    for (size_t i = 1; i < n; i++)
-        for (size_t c = 0; c < d; c++)
-            pts[i * d + c] = pts[(i - 1) * d + c] + curve_rng_uniform(r, -1, 1);
-    l1s_options o;
-    l1s_options_init(&o);
-    o.order = order;
-    o.closed = closed;
-    l1s_curve *cv = NULL;
-    assert_int_equal(l1s_curve_fit(&cv, n, d, pts, NULL, &o, NULL), L1S_OK);
-    free(pts);
+    l1s_curve *cv = curve_walk_fit(r, n, d, order, closed, offset);
+    assert_non_null(cv);
     return cv;
 }
 

@@ -204,6 +204,27 @@ static void test_mixes(void **state)
     assert_int_equal(bad, 0);
 }
 
+/* compare_windows on every 4-tuple (a, b, c, d) of the nv slopes v. */
+static size_t every_tuple(const char *what, size_t nv, const double *v)
+{
+    size_t n = nv * nv * nv * nv;
+    double *h = malloc(4 * n * sizeof *h);
+    assert_non_null(h);
+    size_t k = 0;
+    for (size_t a = 0; a < nv; a++)
+        for (size_t b = 0; b < nv; b++)
+            for (size_t c = 0; c < nv; c++)
+                for (size_t d = 0; d < nv; d++) {
+                    h[k++] = v[a];
+                    h[k++] = v[b];
+                    h[k++] = v[c];
+                    h[k++] = v[d];
+                }
+    size_t bad = compare_windows(what, n, h);
+    free(h);
+    return bad;
+}
+
 /* Every 4-tuple of a set of special slopes: ties, zero deltas of both signs,
  * equal breakpoints across sides, both scale limits, subnormals, inf, NaN. */
 static void test_special_table(void **state)
@@ -214,21 +235,7 @@ static void test_special_table(void **state)
                                0x1p-500,   0x1p+500, 0x1p-501, 0x1p+501,  0x1p-1074,
                                -0x1p-1060, 1e300,    INFINITY, -INFINITY, NAN};
     enum { NV = sizeof v / sizeof v[0] };
-    size_t n = (size_t)NV * NV * NV * NV;
-    double *h = malloc(4 * n * sizeof *h);
-    assert_non_null(h);
-    size_t k = 0;
-    for (int a = 0; a < NV; a++)
-        for (int b = 0; b < NV; b++)
-            for (int c = 0; c < NV; c++)
-                for (int d = 0; d < NV; d++) {
-                    h[k++] = v[a];
-                    h[k++] = v[b];
-                    h[k++] = v[c];
-                    h[k++] = v[d];
-                }
-    assert_int_equal(compare_windows("special table", n, h), 0);
-    free(h);
+    assert_int_equal(every_tuple("special table", NV, v), 0);
 }
 
 /* Small dyadic slopes: many breakpoints of the two sides coincide exactly
@@ -241,21 +248,7 @@ static void test_dyadic_grid(void **state)
     for (int i = 0; i < 17; i++)
         v[i] = (i - 8) * 0.25;
     v[17] = -0.0; /* a breakpoint -0 against another side's +0 */
-    size_t n = (size_t)NV * NV * NV * NV;
-    double *h = malloc(4 * n * sizeof *h);
-    assert_non_null(h);
-    size_t k = 0;
-    for (int a = 0; a < NV; a++)
-        for (int b = 0; b < NV; b++)
-            for (int c = 0; c < NV; c++)
-                for (int d = 0; d < NV; d++) {
-                    h[k++] = v[a];
-                    h[k++] = v[b];
-                    h[k++] = v[c];
-                    h[k++] = v[d];
-                }
-    assert_int_equal(compare_windows("dyadic grid", n, h), 0);
-    free(h);
+    assert_int_equal(every_tuple("dyadic grid", NV, v), 0);
 }
 
 /* A sliding window over one slope array (the kernel's use), and the batch
