@@ -1011,16 +1011,8 @@ def stream(d: int, order: int = 1, frame: str = "local", drop_duplicates: bool =
 
     Parameters
     ----------
-    d : int
-        Dimension of the points.
-    order : int, optional
-        K, 1 to :data:`MAX_ORDER`.
-    frame : {'local', 'axes'}, optional
-        As in :class:`L1Curve`.
-    drop_duplicates : bool, optional
-        As in :class:`L1Curve`.
-    param : {'chordal', 'centripetal', 'uniform'}, optional
-        As in :class:`L1Curve`.
+    d, order, frame, drop_duplicates, param
+        As in :class:`Stream`.
 
     Returns
     -------

@@ -227,6 +227,61 @@ static int method_of(PyObject *obj, l1spy_method *m)
 }
 
 /* ---------------------------------------------------------------------- */
+/* The arguments of the fits                                               */
+
+/* (a, b, the options..., method=None): 0, or -1 with the exception set. */
+static int fit_args(PyObject *args, PyObject **a, PyObject **b, l1s_options *o, l1spy_method *meth)
+{
+    l1s_options_init(o);
+    int frame_arg = 0, engine_arg = 0, param_arg = 0;
+    Py_ssize_t chunk_arg = 0;
+    PyObject *method_arg = NULL;
+    if (!PyArg_ParseTuple(args, "OO" OPTION_FORMAT "|O", a, b, OPTION_ARGS(o), &method_arg) ||
+        finish_options(o, frame_arg, engine_arg, chunk_arg, param_arg) ||
+        method_of(method_arg, meth))
+        return -1;
+    return 0;
+}
+
+/* Functional data: x (n) and y (n x m); the order checked when order >= 0
+ * (before the shapes are compared). 0, or -1 with the exception set. */
+static int functional_inputs(PyObject *xo, PyObject *yo, int order, PyArrayObject **x,
+                             PyArrayObject **y, size_t *n, size_t *m)
+{
+    *x = input_array(xo, 1, "x");
+    *y = *x ? input_array(yo, 2, "y") : NULL;
+    if (!*y || (order >= 0 && !order_ok(order)))
+        return -1;
+    *n = dim_of(*x, 0);
+    *m = dim_of(*y, 1);
+    if (dim_of(*y, 0) != *n) {
+        PyErr_Format(PyExc_ValueError, "y has %zu rows for %zu abscissae", dim_of(*y, 0), *n);
+        return -1;
+    }
+    return 0;
+}
+
+/* Points (n x d) and parameters u (n) or None; the order as above. */
+static int curve_inputs(PyObject *po, PyObject *uo, int order, PyArrayObject **p, PyArrayObject **u,
+                        size_t *n, size_t *d)
+{
+    *u = NULL;
+    if (!(*p = input_array(po, 2, "points")))
+        return -1;
+    if (uo != Py_None && !(*u = input_array(uo, 1, "u")))
+        return -1;
+    if (order >= 0 && !order_ok(order))
+        return -1;
+    *n = dim_of(*p, 0);
+    *d = dim_of(*p, 1);
+    if (*u && dim_of(*u, 0) != *n) {
+        PyErr_Format(PyExc_ValueError, "u has %zu values for %zu points", dim_of(*u, 0), *n);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------------- */
 /* Fits returning derivative arrays                                        */
 
 static PyObject *ext_fit_functional(PyObject *self, PyObject *args)
@@ -234,21 +289,13 @@ static PyObject *ext_fit_functional(PyObject *self, PyObject *args)
     (void)self;
     PyObject *xo, *yo;
     l1s_options o;
-    l1s_options_init(&o);
-    int frame_arg = 0, engine_arg = 0, param_arg = 0;
-    Py_ssize_t chunk_arg = 0;
-    PyObject *method_arg = NULL;
     l1spy_method meth;
-    if (!PyArg_ParseTuple(args, "OO" OPTION_FORMAT "|O", &xo, &yo, OPTION_ARGS(&o), &method_arg) ||
-        finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg) ||
-        method_of(method_arg, &meth))
+    if (fit_args(args, &xo, &yo, &o, &meth) < 0)
         return NULL;
-    PyArrayObject *x = input_array(xo, 1, "x"), *y = x ? input_array(yo, 2, "y") : NULL;
-    if (!y || !order_ok(o.order))
+    PyArrayObject *x, *y;
+    size_t n, m;
+    if (functional_inputs(xo, yo, o.order, &x, &y, &n, &m) < 0)
         return NULL;
-    size_t n = dim_of(x, 0), m = dim_of(y, 1);
-    if (dim_of(y, 0) != n)
-        return PyErr_Format(PyExc_ValueError, "y has %zu rows for %zu abscissae", dim_of(y, 0), n);
     npy_intp dims[3] = {o.order, (npy_intp)n, (npy_intp)m};
     PyArrayObject *out = (PyArrayObject *)PyArray_SimpleNew(3, dims, NPY_DOUBLE);
     if (!out)
@@ -274,25 +321,13 @@ static PyObject *ext_fit_curve(PyObject *self, PyObject *args)
     (void)self;
     PyObject *po, *uo;
     l1s_options o;
-    l1s_options_init(&o);
-    int frame_arg = 0, engine_arg = 0, param_arg = 0;
-    Py_ssize_t chunk_arg = 0;
-    PyObject *method_arg = NULL;
     l1spy_method meth;
-    if (!PyArg_ParseTuple(args, "OO" OPTION_FORMAT "|O", &po, &uo, OPTION_ARGS(&o), &method_arg) ||
-        finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg) ||
-        method_of(method_arg, &meth))
+    if (fit_args(args, &po, &uo, &o, &meth) < 0)
         return NULL;
-    PyArrayObject *p = input_array(po, 2, "points"), *u = NULL;
-    if (!p)
+    PyArrayObject *p, *u;
+    size_t n, d;
+    if (curve_inputs(po, uo, o.order, &p, &u, &n, &d) < 0)
         return NULL;
-    if (uo != Py_None && !(u = input_array(uo, 1, "u")))
-        return NULL;
-    if (!order_ok(o.order))
-        return NULL;
-    size_t n = dim_of(p, 0), d = dim_of(p, 1);
-    if (u && dim_of(u, 0) != n)
-        return PyErr_Format(PyExc_ValueError, "u has %zu values for %zu points", dim_of(u, 0), n);
     npy_intp dims[3] = {o.order, (npy_intp)n, (npy_intp)d};
     PyArrayObject *deriv = (PyArrayObject *)PyArray_SimpleNew(3, dims, NPY_DOUBLE);
     PyArrayObject *u_out =
@@ -370,23 +405,13 @@ static PyObject *ext_curve_fit(PyObject *self, PyObject *args)
     (void)self;
     PyObject *po, *uo;
     l1s_options o;
-    l1s_options_init(&o);
-    int frame_arg = 0, engine_arg = 0, param_arg = 0;
-    Py_ssize_t chunk_arg = 0;
-    PyObject *method_arg = NULL;
     l1spy_method meth;
-    if (!PyArg_ParseTuple(args, "OO" OPTION_FORMAT "|O", &po, &uo, OPTION_ARGS(&o), &method_arg) ||
-        finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg) ||
-        method_of(method_arg, &meth))
+    if (fit_args(args, &po, &uo, &o, &meth) < 0)
         return NULL;
-    PyArrayObject *p = input_array(po, 2, "points"), *u = NULL;
-    if (!p)
+    PyArrayObject *p, *u;
+    size_t n, d;
+    if (curve_inputs(po, uo, -1, &p, &u, &n, &d) < 0)
         return NULL;
-    if (uo != Py_None && !(u = input_array(uo, 1, "u")))
-        return NULL;
-    size_t n = dim_of(p, 0), d = dim_of(p, 1);
-    if (u && dim_of(u, 0) != n)
-        return PyErr_Format(PyExc_ValueError, "u has %zu values for %zu points", dim_of(u, 0), n);
     l1s_curve *c = NULL;
     l1s_report rep;
     l1s_status st;
@@ -404,21 +429,13 @@ static PyObject *ext_curve_fit_functional(PyObject *self, PyObject *args)
     (void)self;
     PyObject *xo, *yo;
     l1s_options o;
-    l1s_options_init(&o);
-    int frame_arg = 0, engine_arg = 0, param_arg = 0;
-    Py_ssize_t chunk_arg = 0;
-    PyObject *method_arg = NULL;
     l1spy_method meth;
-    if (!PyArg_ParseTuple(args, "OO" OPTION_FORMAT "|O", &xo, &yo, OPTION_ARGS(&o), &method_arg) ||
-        finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg) ||
-        method_of(method_arg, &meth))
+    if (fit_args(args, &xo, &yo, &o, &meth) < 0)
         return NULL;
-    PyArrayObject *x = input_array(xo, 1, "x"), *y = x ? input_array(yo, 2, "y") : NULL;
-    if (!y)
+    PyArrayObject *x, *y;
+    size_t n, m;
+    if (functional_inputs(xo, yo, -1, &x, &y, &n, &m) < 0)
         return NULL;
-    size_t n = dim_of(x, 0), m = dim_of(y, 1);
-    if (dim_of(y, 0) != n)
-        return PyErr_Format(PyExc_ValueError, "y has %zu rows for %zu abscissae", dim_of(y, 0), n);
     l1s_curve *c = NULL;
     l1s_report rep;
     l1s_status st;
@@ -932,12 +949,10 @@ static PyObject *ext_time_fit_functional(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "OOn" OPTION_FORMAT, &xo, &yo, &reps, OPTION_ARGS(&o)) ||
         finish_options(&o, frame_arg, engine_arg, chunk_arg, param_arg))
         return NULL;
-    PyArrayObject *x = input_array(xo, 1, "x"), *y = x ? input_array(yo, 2, "y") : NULL;
-    if (!y || !order_ok(o.order))
+    PyArrayObject *x, *y;
+    size_t n, m;
+    if (functional_inputs(xo, yo, o.order, &x, &y, &n, &m) < 0)
         return NULL;
-    size_t n = dim_of(x, 0), m = dim_of(y, 1);
-    if (dim_of(y, 0) != n)
-        return PyErr_Format(PyExc_ValueError, "y has %zu rows for %zu abscissae", dim_of(y, 0), n);
     double *out = malloc((size_t)o.order * n * m * sizeof(double) + 1);
     if (!out)
         return PyErr_NoMemory();
