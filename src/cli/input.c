@@ -862,7 +862,7 @@ int cli_table_read_first(const cli_opts *o, const char *path, cli_table *t, cli_
 done:
     if (rc == CLI_INPUT && r->held) {
         /* A bad row: an error that earlier() finds before it comes first. */
-        int e = earlier(ctx, t, (size_t)r->held_row);
+        int e = earlier ? earlier(ctx, t, (size_t)r->held_row) : -1;
         rc = e >= 0 ? e : report_row(r);
     }
     if (t->binary && t->rows == 0)
