@@ -149,6 +149,20 @@ static int set_frame(cli_opts *o, const cli_optdef *d, const char *val)
     return CLI_OK;
 }
 
+static int set_param(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    static const cli_choice params[] = {{"chordal", L1S_PARAM_CHORDAL},
+                                        {"centripetal", L1S_PARAM_CENTRIPETAL},
+                                        {"uniform", L1S_PARAM_UNIFORM},
+                                        {NULL, 0}};
+    int i = choose(d, params, val);
+    if (i < 0)
+        return CLI_INPUT;
+    o->param = (l1s_param)params[i].value;
+    o->param_set = 1;
+    return CLI_OK;
+}
+
 static int set_engine(cli_opts *o, const cli_optdef *d, const char *val)
 {
     static const cli_choice engines[] = {{"auto", L1S_ENGINE_AUTO},
@@ -316,6 +330,75 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
     return CLI_OK;
 }
 
+static int set_extrapolate(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    static const cli_choice modes[] = {{"error", L1S_EXTRAPOLATE_ERROR},
+                                       {"extend", L1S_EXTRAPOLATE_EXTEND},
+                                       {"clamp", L1S_EXTRAPOLATE_CLAMP},
+                                       {NULL, 0}};
+    int i = choose(d, modes, val);
+    if (i < 0)
+        return CLI_INPUT;
+    o->extrapolate = (l1s_extrapolate)modes[i].value;
+    return CLI_OK;
+}
+
+static int set_export_format(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    static const cli_choice formats[] = {{"dxf", CLI_EXPORT_DXF},
+                                         {"svg", CLI_EXPORT_SVG},
+                                         {"json", CLI_EXPORT_JSON},
+                                         {"npy", CLI_EXPORT_NPY},
+                                         {NULL, 0}};
+    int i = choose(d, formats, val);
+    if (i < 0)
+        return CLI_INPUT;
+    o->export_fmt = formats[i].value;
+    return CLI_OK;
+}
+
+/* A finite number, the whole string. */
+static int parse_number(const char *val, double *out)
+{
+    char *end;
+    double v = strtod(val, &end);
+    if (!*val || *end || !isfinite(v))
+        return 0;
+    *out = v;
+    return 1;
+}
+
+static int set_svg_tolerance(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->svg_tolerance) || !(o->svg_tolerance > 0))
+        return bad_value(d, "a positive finite number", val);
+    return CLI_OK;
+}
+
+static int set_value(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->value))
+        return bad_value(d, "a finite number", val);
+    o->value_set = 1;
+    return CLI_OK;
+}
+
+static int set_from(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->from))
+        return bad_value(d, "a finite number", val);
+    o->from_set = 1;
+    return CLI_OK;
+}
+
+static int set_to(cli_opts *o, const cli_optdef *d, const char *val)
+{
+    if (!parse_number(val, &o->to))
+        return bad_value(d, "a finite number", val);
+    o->to_set = 1;
+    return CLI_OK;
+}
+
 /* ---- the tables ---- */
 
 #define FLAG(name, member, value)                                                                  \
@@ -340,7 +423,11 @@ static int set_zoom(cli_opts *o, const cli_optdef *d, const char *val)
         FLAG("drop-duplicates", drop_duplicates, 1), VALUE("method", 0, set_method),               \
         VALUE("output", 'o', set_output),                                                          \
         {"input-format", 0, required_argument, set_format, offsetof(cli_opts, in_fmt), 0},         \
-        VALUE("dim", 0, set_dim)
+        VALUE("dim", 0, set_dim), VALUE("param", 0, set_param)
+
+/* Options of the commands that build a curve and may take a saved fit
+ * instead of points (fitfile.h): sample, plot, export, cut, measure. */
+#define FROM_FIT_OPTS FLAG("from-fit", from_fit, 1), FLAG("no-from-fit", from_fit, -1)
 
 #define OUT_FORMAT_OPT                                                                             \
     {                                                                                              \
@@ -366,6 +453,36 @@ static const cli_optdef sample_opts[] = {
     VALUE("by", 0, set_by),
     VALUE("derivs", 0, set_derivs),
     FLAG("curvature", curvature, 1),
+    VALUE("extrapolate", 0, set_extrapolate),
+    FROM_FIT_OPTS,
+    {NULL, 0, 0, NULL, 0, 0},
+};
+
+static const cli_optdef export_opts[] = {
+    COMMON_OPTS,
+    CURVE_OPTS,
+    FROM_FIT_OPTS,
+    VALUE("export-format", 0, set_export_format),
+    VALUE("svg-tolerance", 0, set_svg_tolerance),
+    {NULL, 0, 0, NULL, 0, 0},
+};
+
+static const cli_optdef cut_opts[] = {
+    COMMON_OPTS,
+    CURVE_OPTS,
+    FROM_FIT_OPTS,
+    OUT_FORMAT_OPT,
+    {"coord", 0, required_argument, set_string, offsetof(cli_opts, coord), 0},
+    VALUE("value", 0, set_value),
+    {NULL, 0, 0, NULL, 0, 0},
+};
+
+static const cli_optdef measure_opts[] = {
+    COMMON_OPTS,
+    CURVE_OPTS,
+    FROM_FIT_OPTS,
+    VALUE("from", 0, set_from),
+    VALUE("to", 0, set_to),
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -379,6 +496,7 @@ static const cli_optdef plot_opts[] = {
     {"title", 0, required_argument, set_string, offsetof(cli_opts, title), 0},
     {"xlabel", 0, required_argument, set_string, offsetof(cli_opts, xlabel), 0},
     {"ylabel", 0, required_argument, set_string, offsetof(cli_opts, ylabel), 0},
+    FROM_FIT_OPTS,
     {NULL, 0, 0, NULL, 0, 0},
 };
 
@@ -398,6 +516,12 @@ static const cli_optdef *table_of(int cmd)
         return sample_opts;
     case CLI_CMD_PLOT:
         return plot_opts;
+    case CLI_CMD_EXPORT:
+        return export_opts;
+    case CLI_CMD_CUT:
+        return cut_opts;
+    case CLI_CMD_MEASURE:
+        return measure_opts;
     default:
         return demo_opts;
     }
@@ -409,6 +533,7 @@ void cli_opts_init(cli_opts *o, const char *command)
     o->command = command;
     o->order = strcmp(command, "demo") == 0 ? 2 : 1;
     o->frame = L1S_FRAME_LOCAL;
+    o->param = L1S_PARAM_CHORDAL;
     o->engine = L1S_ENGINE_AUTO;
     o->method = CLI_METHOD_LOCAL;
     o->by = L1S_BY_PARAM;
@@ -416,6 +541,8 @@ void cli_opts_init(cli_opts *o, const char *command)
     o->plane[1] = 1;
     o->points = 1000000;
     o->outdir = "l1spline-demo";
+    /* fit reads points, never a saved fit */
+    o->from_fit = strcmp(command, "fit") == 0 ? -1 : 0;
 }
 
 /* ---- parsing ---- */
@@ -501,6 +628,10 @@ static int check(int cmd, cli_opts *o)
         cli_error("%s: --frame applies to parametric curves, not with --functional", o->command);
         return CLI_INPUT;
     }
+    if (o->functional && o->param_set) {
+        cli_error("%s: --param applies to parametric curves, not with --functional", o->command);
+        return CLI_INPUT;
+    }
     if (o->functional && o->drop_duplicates) {
         cli_error("%s: --drop-duplicates applies to parametric curves, not with --functional",
                   o->command);
@@ -529,8 +660,20 @@ static int check(int cmd, cli_opts *o)
         cli_error("plot: --plane applies to parametric curves, not with --functional");
         return CLI_INPUT;
     }
+    if (cmd == CLI_CMD_CUT && (!o->coord || !o->value_set)) {
+        cli_error("cut: give the plane as --coord NAME --value V (see 'l1spline cut --help')");
+        return CLI_INPUT;
+    }
+    if (cmd == CLI_CMD_MEASURE && o->from_set && o->to_set && !(o->from <= o->to)) {
+        cli_error("measure: --from %g is after --to %g", o->from, o->to);
+        return CLI_INPUT;
+    }
     if (cmd != CLI_CMD_SAMPLE)
         return CLI_OK;
+    if (o->extrapolate != L1S_EXTRAPOLATE_ERROR && o->by == L1S_BY_ARCLENGTH) {
+        cli_error("sample: --extrapolate applies to parameters, not with --by arclength");
+        return CLI_INPUT;
+    }
     if (o->modes > 1) {
         cli_error("sample: give only one of --count, --step and --at");
         return CLI_INPUT;
@@ -540,7 +683,9 @@ static int check(int cmd, cli_opts *o)
                   "--help')");
         return CLI_INPUT;
     }
-    if (o->derivs > 2 * o->order + 1) {
+    /* A saved fit's order may come from its header: checked after reading
+     * it (cmd_sample.c) unless --order fixes it. */
+    if ((o->order_set || o->from_fit < 0) && o->derivs > 2 * o->order + 1) {
         cli_error("--derivs: at most 2K+1 = %d for --order %d, got %d", 2 * o->order + 1, o->order,
                   o->derivs);
         return CLI_INPUT;
@@ -602,6 +747,7 @@ void cli_lib_options(const cli_opts *o, l1s_options *lib)
     lib->order = o->order;
     lib->closed = o->closed;
     lib->frame = o->frame;
+    lib->param = o->param;
     lib->drop_duplicates = o->drop_duplicates;
     lib->engine = o->engine;
     lib->threads = o->threads;

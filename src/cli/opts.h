@@ -25,6 +25,8 @@ typedef struct cli_opts {
     int closed;
     l1s_frame frame;
     int frame_set;
+    l1s_param param; /* --param: parametric steps (default chordal) */
+    int param_set;
     int drop_duplicates;
     l1s_engine engine;
     int engine_set;
@@ -47,6 +49,8 @@ typedef struct cli_opts {
     l1s_sample_by by;
     int derivs;
     int curvature; /* sample: a column; plot: the comb */
+    int from_fit;  /* sample, plot: 1 --from-fit, -1 --no-from-fit (and fit:
+                      points only), 0 a saved fit when its CSV header says so */
     /* plot */
     int compare;  /* CLI_COMPARE_* bits */
     int plane[2]; /* coordinate indices drawn (parametric, d >= 3) */
@@ -58,10 +62,33 @@ typedef struct cli_opts {
     /* demo */
     size_t points;
     const char *outdir;
+    /* sample: outside an open curve's domain */
+    l1s_extrapolate extrapolate;
+    /* export */
+    int export_fmt;       /* CLI_EXPORT_* (0: by the output's extension) */
+    double svg_tolerance; /* 0: 1e-6 of the data's bounding-box diagonal */
+    /* cut */
+    const char *coord; /* a column name or a 0-based index */
+    double value;
+    int value_set;
+    /* measure */
+    double from, to;
+    int from_set, to_set;
 } cli_opts;
 
+/* export formats */
+enum { CLI_EXPORT_AUTO = 0, CLI_EXPORT_DXF, CLI_EXPORT_SVG, CLI_EXPORT_JSON, CLI_EXPORT_NPY };
+
 /* Option sets accepted by each command. */
-enum { CLI_CMD_FIT = 1, CLI_CMD_SAMPLE = 2, CLI_CMD_DEMO = 4, CLI_CMD_PLOT = 8 };
+enum {
+    CLI_CMD_FIT = 1,
+    CLI_CMD_SAMPLE = 2,
+    CLI_CMD_DEMO = 4,
+    CLI_CMD_PLOT = 8,
+    CLI_CMD_EXPORT = 16,
+    CLI_CMD_CUT = 32,
+    CLI_CMD_MEASURE = 64
+};
 
 /* Defaults of a command's options. */
 void cli_opts_init(cli_opts *o, const char *command);
