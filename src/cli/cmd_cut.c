@@ -7,7 +7,6 @@
  * integral of every coordinate over [--from, --to], and the enclosed area
  * of a closed plane curve.
  */
-#define _POSIX_C_SOURCE 200809L /* strdup */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

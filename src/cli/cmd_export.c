@@ -4,7 +4,6 @@
  * CAD and plotting: DXF (a SPLINE entity), SVG (a path), JSON or .npy (the
  * clamped B-spline). Writers: export.c.
  */
-#define _POSIX_C_SOURCE 200809L /* strcasecmp */
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
