@@ -49,6 +49,12 @@ bad = walk(100, 3); bad[67, 1] = np.nan
 np.save("nan.npy", bad)
 dup = walk(100, 2); dup[50] = dup[49]
 np.save("dup.npy", dup)
+# A duplicate before a NaN (at a rank boundary for 3 ranks: 34 rows each
+# first), and one after it: the first error in input order is the line.
+dn = walk(100, 2); dn[34] = dn[33]; dn[60, 1] = np.nan
+np.save("dup_nan.npy", dn)
+nd = walk(100, 2); nd[40, 0] = np.inf; nd[61] = nd[60]
+np.save("nan_dup.npy", nd)
 with open("pts.csv", "w") as f:
     f.write("1,2\n3,4\n5,7\n")
 # Malformed .npy files: both programs parse the header with one parser.
@@ -113,6 +119,9 @@ bad_as_cli() {
 }
 bad_as_cli 3 nan.npy
 bad_as_cli 2 dup.npy
+bad_as_cli 3 dup_nan.npy
+bad_as_cli 2 dup_nan.npy
+bad_as_cli 3 nan_dup.npy
 bad_as_cli 4 --functional --closed func.npy
 bad_as_cli 2 missing.npy
 for f in int fortran cube short cut; do

@@ -571,9 +571,32 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
     return rc;
 }
 
+/* The first duplicate point (a row equal to the one before it; `before`:
+ * the row before v, or NULL) among records [first, min(first + count,
+ * end)) of this rank, over all the ranks: UINT64_MAX if none. */
+static uint64_t first_duplicate(const run *R, const double *v, const double *before, uint64_t first,
+                                uint64_t count, uint64_t end)
+{
+    size_t cols = (size_t)R->cols;
+    uint64_t mine = UINT64_MAX, best = UINT64_MAX;
+    for (uint64_t i = 0; i < count && first + i < end && mine == UINT64_MAX; i++) {
+        const double *row = v + i * cols, *prev = i ? row - cols : before;
+        size_t c = 0;
+        while (prev && c < cols && row[c] == prev[c])
+            c++;
+        if (prev && c == cols)
+            mine = first + i;
+    }
+    MPI_Allreduce(&mine, &best, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+    return best;
+}
+
 /* The first non-finite input value over the ranks, reported as the reader
- * of `l1spline fit` does. */
-static int check_finite(run *R, const double *v, uint64_t first, uint64_t count)
+ * of `l1spline fit` does: after a duplicate point before it in an open
+ * parametric fit, which is then the message (the first error in input
+ * order). */
+static int check_finite(run *R, const double *v, const double *before, uint64_t first,
+                        uint64_t count)
 {
     uint64_t mine[3] = {UINT64_MAX, 0, 0};
     for (uint64_t i = 0; i < count * R->cols; i++)
@@ -596,6 +619,14 @@ static int check_finite(run *R, const double *v, uint64_t first, uint64_t count)
     if (R->rank == who)
         memcpy(best, mine, sizeof best);
     MPI_Bcast(best, 3, MPI_UINT64_T, who, MPI_COMM_WORLD);
+    const cli_opts *o = &R->o;
+    if (!o->functional && !o->closed && !o->drop_duplicates) {
+        uint64_t dup = first_duplicate(R, v, before, first, count, best[0]);
+        cli_where at = {R->name, 1, NULL, NULL};
+        if (dup != UINT64_MAX &&
+            (R->rank != 0 || cli_point_failed(&at, L1S_ERR_DUPLICATE, (size_t)dup) >= 0))
+            return CLI_INPUT;
+    }
     if (R->rank == 0)
         cli_error_rec(R->name, (size_t)best[0], (size_t)best[1], "not a finite number: %s",
                       best[2] == 0   ? "nan"
@@ -676,7 +707,7 @@ static int fit_file(run *R)
     }
     if ((rc = read_records(R, from, count, v)) != CLI_OK)
         goto free_fail;
-    if ((rc = check_finite(R, v + skip * cols, lo, local)) != CLI_OK)
+    if ((rc = check_finite(R, v + skip * cols, skip ? v : NULL, lo, local)) != CLI_OK)
         goto free_fail;
     R->t_read = MPI_Wtime() - t0;
     t0 = MPI_Wtime();
