@@ -219,6 +219,7 @@ typedef struct streamer {
     size_t distinct; /* distinct points so far, counted up to 2 (--drop-duplicates) */
     double *last;    /* the last point pushed */
     size_t ring[LINE_RING];
+    int checking; /* finishing only to find a failing point: nothing is written */
 } streamer;
 
 static size_t ring_line(const void *ctx, size_t point)
@@ -238,6 +239,8 @@ static int deliver(void *user, size_t index, double u, const double *derivs)
 {
     streamer *s = user;
     (void)index;
+    if (s->checking)
+        return 0;
     s->row[0] = u;
     memcpy(s->row + 1, derivs, ((size_t)s->o->order + 1) * s->d * sizeof(double));
     cli_writer_row(&s->w, s->row);
@@ -318,6 +321,7 @@ static void count_distinct(streamer *s, const double *v, size_t rows)
  * first error in input order (the batch fit names it too), else the row. */
 static int stream_bad_row(streamer *s, l1s_status *ls)
 {
+    s->checking = 1; /* the last points' rows would be those of a shorter input */
     l1s_status fs = l1s_stream_finish(s->st);
     size_t at = l1s_stream_error_index(s->st);
     if (fs != L1S_OK && fs != L1S_ERR_TOO_FEW && at < s->pushed) {
