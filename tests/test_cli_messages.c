@@ -220,12 +220,52 @@ static void test_point_then_value(void **state)
     expect_pipe(tc_path("nan_then_dup.npy"), nan50);
 }
 
+/* From a pipe to standard output: the rows written before the message of
+ * a bad row are final rows, the bits of a fit of the rows before it (whose
+ * last 2K rows a longer input would change: none of those is written). */
+static void test_rows_before_bad_row(void **state)
+{
+    (void)state;
+    enum { R = 3000, D = 2, K = 2 };
+    double *pts = tc_walk(R, D);
+    size_t cap = (size_t)R * 64 + 64, len = 0;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    for (size_t i = 0; i < R; i++)
+        len += (size_t)snprintf(text + len, cap - len, "%.17g,%.17g\n", pts[2 * i], pts[2 * i + 1]);
+    snprintf(text + len, cap - len, "1,2,3\n");
+    const char *path = tc_write_text("rows_then_bad.csv", text);
+    free(text);
+    tc_fit_ref fit;
+    assert_int_equal(tc_fit_ref_init(&fit, R, D, K, pts), 0);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "cat '%s' | '%s' fit --order 2 -", path, tc_cli);
+    tc_result r;
+    tc_spawn(&r, "/bin/sh", NULL, NULL, (const char *const[]){"-c", cmd, NULL});
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.err, "l1spline: <stdin>:3001:3: expected 2 fields (as on line 1), "
+                               "found 3\n");
+    tc_table t;
+    tc_parse_csv(r.out, &t);
+    assert_int_equal(t.cols, 1 + (K + 1) * D);
+    assert_true(t.rows <= R - 2 * K);
+    assert_true(t.rows >= R / 2); /* what was final, in the blocks read */
+    for (size_t i = 0; i < t.rows; i++)
+        for (size_t c = 0; c < t.cols; c++)
+            assert_true(tc_same_bits(t.v[i * t.cols + c], tc_fit_ref_at(&fit, i, c)));
+    tc_table_free(&t);
+    tc_free(&r);
+    tc_fit_ref_free(&fit);
+    free(pts);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_lost_chord),     cmocka_unit_test(test_first_in_order),
-        cmocka_unit_test(test_far_point),      cmocka_unit_test(test_overflow),
-        cmocka_unit_test(test_point_then_row), cmocka_unit_test(test_point_then_value),
+        cmocka_unit_test(test_lost_chord),          cmocka_unit_test(test_first_in_order),
+        cmocka_unit_test(test_far_point),           cmocka_unit_test(test_overflow),
+        cmocka_unit_test(test_point_then_row),      cmocka_unit_test(test_point_then_value),
+        cmocka_unit_test(test_rows_before_bad_row),
     };
     return cmocka_run_group_tests(tests, group_setup, tc_teardown);
 }
