@@ -74,10 +74,18 @@ typedef struct cli_opts {
     /* measure */
     double from, to;
     int from_set, to_set;
+    /* pieces (fit, sample, plot): --corners ANGLE (degrees, 0 = off) and
+     * --gaps nan|DISTANCE (l1s_gaps) */
+    double corners;
+    int gaps;
+    double gap_distance;
 } cli_opts;
 
 /* export formats */
 enum { CLI_EXPORT_AUTO = 0, CLI_EXPORT_DXF, CLI_EXPORT_SVG, CLI_EXPORT_JSON, CLI_EXPORT_NPY };
+
+/* 1 if --corners or --gaps cut the input into pieces (src/cli/pieces.h). */
+int cli_cuts(const cli_opts *o);
 
 /* Option sets accepted by each command. */
 enum {
