@@ -601,6 +601,7 @@ static int demo_cut(demo *dm)
     l1s_status st = l1s_split_pieces(n, 3, dm->pt.p, &lib, 0, NULL, &c->count, NULL, NULL);
     double *u = malloc(n * sizeof(double)), *D = malloc((K + 1) * n * 3 * sizeof(double));
     if (st == L1S_OK && (!(c->pc = malloc(c->count * sizeof *c->pc)) ||
+                         // NOLINTNEXTLINE(bugprone-sizeof-expression): an array of pointers
                          !(c->curve = calloc(c->count, sizeof *c->curve)) || !u || !D))
         st = L1S_ERR_NOMEM;
     if (st == L1S_OK)

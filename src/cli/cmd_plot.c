@@ -121,7 +121,9 @@ int cli_cmd_plot(int argc, char **argv)
 
     cli_plot pl;
     char title[512], l1[128], gl[128];
-    const l1s_curve *first = curve ? curve : pcs.curve[0];
+    /* A fit sets curve, the pieces' fit pcs.curve[0.. count >= 1). */
+    const l1s_curve *first =
+        curve ? curve : pcs.curve[0]; // NOLINT(clang-analyzer-core.NullDereference)
     describe(l1, sizeof l1, o.method, l1s_curve_order(first)); /* a saved fit's own order */
     describe_plot(&pl, &o, &dt, first, l1);
     if (!curve) { /* pieces: all their points, one curve of pieces */

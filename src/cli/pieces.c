@@ -250,7 +250,7 @@ int cli_piece_curve(const cli_opts *o, const cli_pieces *p, const cli_data *dt, 
         st = dt->x ? l1s_curve_fit_functional(curve, dt->n, dim, dt->x, dt->y, &lib, NULL)
                    : l1s_curve_fit(curve, dt->n, dim, dt->y, NULL, &lib, NULL);
     } else {
-        double *D = malloc((K + 1) * rows * dim * sizeof(double));
+        double *D = malloc((K + 1) * (rows ? rows : 1) * dim * sizeof(double));
         if (!D) {
             cli_error("out of memory");
             return CLI_INTERNAL;
@@ -306,7 +306,9 @@ int cli_fit_piece_curves(const cli_opts *o, cli_data *dt, cli_piece_curves *out,
     size_t dim = p->dim, rows = 0;
     for (size_t k = 0; k < p->count; k++)
         rows += p->p[k].rows;
-    out->curve = calloc(p->count, sizeof *out->curve);
+    /* An array of pointers to the (opaque) curves: the pointer size is wanted. */
+    size_t ncurves = p->count ? p->count : 1;
+    out->curve = calloc(ncurves, sizeof *out->curve); // NOLINT(bugprone-sizeof-expression)
     out->pts = malloc((rows ? rows : 1) * dim * sizeof(double));
     out->u = malloc((rows ? rows : 1) * sizeof(double));
     if (!out->curve || !out->pts || !out->u) {
