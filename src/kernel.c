@@ -324,9 +324,13 @@ static void axes_interior(const l1s_seq *s, const double *in, double *out, size_
     for (size_t c = 0; c < d; c++)
         for (size_t i0 = lo; i0 < hi; i0 += AXES_BATCH) {
             size_t nw = hi - i0 < AXES_BATCH ? hi - i0 : AXES_BATCH;
-            for (size_t j = 0; j < nw + 3; j++) {
-                size_t q = i0 - 2 + j;
-                h[j] = (in[(q + 1) * d + c] - in[q * d + c]) / du[q];
+            if (d == 1) {
+                l1s_slopes_batch(nw + 3, in + i0 - 2, du + i0 - 2, h);
+            } else {
+                for (size_t j = 0; j < nw + 3; j++) {
+                    size_t q = i0 - 2 + j;
+                    h[j] = (in[(q + 1) * d + c] - in[q * d + c]) / du[q];
+                }
             }
             /* b is written by the batch before it is read. */
             // cppcheck-suppress legacyUninitvar
@@ -346,7 +350,8 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
                            double *work)
 {
     size_t d = s->d;
-    double E[FRAME_BATCH * 4 * FRAME_BATCH_DMAX];
+    /* E[(f d + c) FRAME_BATCH + w]: coordinate c of window w's vector f. */
+    double E[FRAME_BATCH * 4 * FRAME_BATCH_DMAX], Ew[4 * FRAME_BATCH_DMAX];
     double hs[4][4][FRAME_BATCH], res[4][FRAME_BATCH], one[16];
     double X[FRAME_BATCH_DMAX * (FRAME_BATCH + 4)]; /* the block's rows, by coordinate */
     int nbw[FRAME_BATCH];
@@ -366,23 +371,31 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
                 const double *v5[5];
                 for (int j = 0; j < 5; j++)
                     v5[j] = in + (first + (size_t)j) * d;
-                int nb = frame_and_slopes(5, d, s->du + first, v5, E + w * 4 * d, one, work);
+                int nb = frame_and_slopes(5, d, s->du + first, v5, Ew, one, work);
                 nbw[w] = nb;
                 for (int f = 0; f < 4; f++)
                     for (int j = 0; j < 4; j++)
                         hs[f][j][w] = f < nb ? one[4 * f + j] : 0.0;
+                for (int f = 0; f < nb; f++)
+                    for (size_t c = 0; c < d; c++)
+                        E[((size_t)f * d + c) * FRAME_BATCH + w] = Ew[(size_t)f * d + c];
             }
             maxnb = nbw[w] > maxnb ? nbw[w] : maxnb;
         }
         for (int f = 0; f < maxnb; f++)
             l1s_window_b3_batch(nw, hs[f][0], hs[f][1], hs[f][2], hs[f][3], res[f]);
+        /* The same sums as solve_points (0, then + b_f e_f in the order of
+         * f), in a register: accumulating in the output row made each term
+         * wait for the store of the previous one. */
         for (size_t w = 0; w < nw; w++) {
             double *o = out + (i0 + w) * d;
-            const double *Ew = E + w * 4 * d;
-            memset(o, 0, d * sizeof(double));
-            for (int f = 0; f < nbw[w]; f++)
-                for (size_t c = 0; c < d; c++)
-                    o[c] += res[f][w] * Ew[(size_t)f * d + c];
+            int nb = nbw[w];
+            for (size_t c = 0; c < d; c++) {
+                double acc = 0.0;
+                for (int f = 0; f < nb; f++)
+                    acc += res[f][w] * E[((size_t)f * d + c) * FRAME_BATCH + w];
+                o[c] = acc;
+            }
         }
     }
 }

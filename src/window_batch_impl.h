@@ -7,6 +7,7 @@
  *
  *   WB_LANES         lanes per vector (2, 4 or 8)
  *   WB_FUNC          the name of the batch function to define
+ *   WB_SLOPES_FUNC   the name of the slope function to define
  *   wb_sqrt(vd)      lane-wise correctly rounded square root
  *
  * Why the bits are the scalar solver's (src/window.c, docs/method.md
@@ -48,7 +49,8 @@ static inline vd splat(double c)
 
 #ifndef WB_NATIVE_MASKS
 /* Masks as vectors of all-ones / all-zero lanes. An includer with mask
- * registers (AVX-512) defines wb_mask, lt, le, eq, sel and mask_lane. */
+ * registers (AVX-512) defines wb_mask, lt, le, eq, sel, mask_lane, mand,
+ * mor, mandn, mask_any, mlt and mle. */
 typedef vm wb_mask;
 static inline vm lt(vd a, vd b)
 {
@@ -78,6 +80,22 @@ static inline vm mandn(vm a, vm b)
 {
     return ~a & b;
 } /* !a && b */
+static inline int mask_any(vm m)
+{
+    long long any = 0;
+    for (int k = 0; k < WB_LANES; k++)
+        any |= m[k];
+    return any != 0;
+}
+/* m && a < b, m && a <= b. */
+static inline vm mlt(vm m, vd a, vd b)
+{
+    return m & (vm)(a < b);
+}
+static inline vm mle(vm m, vd a, vd b)
+{
+    return m & (vm)(a <= b);
+}
 #if defined(__AVX__) && WB_LANES == 4
 /* m ? a : b, lane-wise (one blend instruction). */
 static inline vd sel(vm m, vd a, vd b)
@@ -104,6 +122,29 @@ static inline vd load(const double *p)
     vd v;
     memcpy(&v, p, sizeof v);
     return v;
+}
+
+/* The first `lanes` lanes from p, the others `fill`: one vector load for a
+ * full vector (a variable-length copy becomes a slow string move). */
+static inline vd load_lanes(const double *p, size_t lanes, double fill)
+{
+    if (lanes == WB_LANES)
+        return load(p);
+    vd v = splat(fill);
+    for (size_t k = 0; k < lanes; k++)
+        v[k] = p[k];
+    return v;
+}
+
+/* Stores the first `lanes` lanes of v to p. */
+static inline void store_lanes(double *p, vd v, size_t lanes)
+{
+    if (lanes == WB_LANES) {
+        memcpy(p, &v, sizeof v);
+        return;
+    }
+    for (size_t k = 0; k < lanes; k++)
+        p[k] = v[k];
 }
 
 /* One side's phi' (src/window.c, side_phi) in every lane: breakpoints p0..p4
@@ -169,9 +210,21 @@ static inline void side_own(const vside *s, int j, vd *fp, vd *fm)
     *fm = dn;
 }
 
-/* The end constants at every breakpoint of side s, once per window. */
-static inline void side_ends(vside *s)
+/* The end constants at every breakpoint of side s, once per window. With
+ * distinct breakpoints (distinct = 1) they are the regime table's: phi'
+ * just right of p[j] is the lo of regime j + 1, just left the hi of regime
+ * j, which is what side_own finds when no other breakpoint equals p[j]. */
+static inline __attribute__((always_inline)) void side_ends(vside *s, int distinct)
 {
+    if (distinct) {
+        const vd lo[6] = {splat(0.0), s->c1, s->lo2, splat(0.0), s->c4, s->lo5};
+        const vd hi[5] = {s->hi0, s->c1, splat(0.0), s->hi3, s->c4};
+        for (int j = 0; j < 5; j++) {
+            s->own_up[j] = lo[j + 1];
+            s->own_dn[j] = hi[j];
+        }
+        return;
+    }
 #pragma GCC unroll 8
     for (int j = 0; j < 5; j++)
         side_own(s, j, &s->own_up[j], &s->own_dn[j]);
@@ -179,8 +232,11 @@ static inline void side_ends(vside *s)
 
 /* phi' of side s just right (*fp) and just left (*fm) of x, for any x:
  * the regime's value, or, where x is one of the side's breakpoints, the
- * exact end constants own_up / own_dn computed once per side (side_own). */
-static inline void side_at(const vside *s, vd x, vd *fp, vd *fm)
+ * exact end constants own_up / own_dn computed once per side (side_own).
+ * distinct = 1: the caller knows x equals none of the side's breakpoints in
+ * any lane (both are then the regime's value). */
+static inline __attribute__((always_inline)) void side_at(const vside *s, vd x, vd *fp, vd *fm,
+                                                          int distinct)
 {
     vd r = vrational(s, x);
     vd negr = -r;
@@ -193,6 +249,10 @@ static inline void side_at(const vside *s, vd x, vd *fp, vd *fm)
     v = sel(lt(x, s->p[1]), s->c1, v);
     v = sel(lt(x, s->p[0]), negr, v);
     vd up = v, dn = v;
+    if (distinct) {
+        *fp = *fm = v;
+        return;
+    }
 #pragma GCC unroll 8
     for (int k = 0; k < 5; k++) {
         wb_mask e = eq(x, s->p[k]); /* equal breakpoints have equal end values */
@@ -205,12 +265,13 @@ static inline void side_at(const vside *s, vd x, vd *fp, vd *fm)
 
 /* The regime of side s on the piece ending at x (from_left) or starting at
  * x: its sign (0 for a constant regime) and constant, as piece_root needs. */
-static inline void side_regime(const vside *s, vd x, wb_mask from_left, vd *sg, vd *c)
+static inline void side_regime(const vside *s, vd x, wb_mask from_left, wb_mask from_right, vd *sg,
+                               vd *c)
 {
     wb_mask q[5];
 #pragma GCC unroll 8
     for (int k = 0; k < 5; k++)
-        q[k] = mor(mand(from_left, le(x, s->p[k])), mandn(from_left, lt(x, s->p[k])));
+        q[k] = mor(mle(from_left, x, s->p[k]), mlt(from_right, x, s->p[k]));
     vd one = splat(1.0), zero = splat(0.0);
     vd g = one, k = splat(WB_FIVE3);
     g = sel(q[4], zero, g);
@@ -240,65 +301,124 @@ static inline wb_mask plain_lanes(vd h1, vd h2, vd h3, vd h4)
     return mand(fin, mor(le(splat(0x1p-500), mx), eq(mx, splat(0.0))));
 }
 
-static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
+/* Any lane where two of the ten breakpoints, or m and a breakpoint, are
+ * equal: only there do the exact end constants at a breakpoint differ from
+ * the regime values (side_ends, side_at). */
+static inline wb_mask any_equal(const vside *a, const vside *b, vd m)
 {
-    vside a, b;
-    vside_init(&a, h2, h1 - h2);
-    vside_init(&b, h3, h4 - h3);
-    side_ends(&a);
-    side_ends(&b);
-    vd m = 0.5 * h2 + 0.5 * h3;
-    vd ap, am, bp, bm;
-    side_at(&a, m, &ap, &am);
-    side_at(&b, m, &bp, &bm);
-    vd fpm = ap + bp, fmm = am + bm;
+    wb_mask t = mor(eq(a->p[0], a->p[1]), eq(b->p[0], b->p[1]));
+#pragma GCC unroll 8
+    for (int k = 1; k < 4; k++)
+        t = mor(t, mor(eq(a->p[k], a->p[k + 1]), eq(b->p[k], b->p[k + 1])));
+#pragma GCC unroll 8
+    for (int k = 0; k < 5; k++) {
+        t = mor(t, mor(eq(m, a->p[k]), eq(m, b->p[k])));
+#pragma GCC unroll 8
+        for (int j = 0; j < 5; j++)
+            t = mor(t, eq(a->p[j], b->p[k]));
+    }
+    return t;
+}
 
-    /* Every breakpoint: F' just left and right, the stops of both walks. */
-    vd inf = splat(INFINITY), zero = splat(0.0);
-    vd best_r = inf, best_l = -inf;
-    wb_mask root_r = lt(m, m), root_l = root_r; /* all false */
+/* The walks' stops with equal breakpoints possible: F' just right and left
+ * of every breakpoint, then the right walk's stop *best_r (and F' just left
+ * of it, *fm_r) and the left walk's *best_l (F' just right of it, *fp_l). */
+static inline __attribute__((always_inline)) void solve_walks(const vside *a, const vside *b, vd m,
+                                                              vd *best_r_out, vd *fm_r_out,
+                                                              vd *best_l_out, vd *fp_l_out)
+{
+    vd zero = splat(0.0);
+    vd best_r = *best_r_out, best_l = *best_l_out, fm_r = *fm_r_out, fp_l = *fp_l_out;
     vd fp[10], fm[10];
 #pragma GCC unroll 8
     for (int j = 0; j < 5; j++) {
         vd tp, tm;
-        side_at(&b, a.p[j], &tp, &tm);
-        fp[j] = a.own_up[j] + tp;
-        fm[j] = a.own_dn[j] + tm;
-        side_at(&a, b.p[j], &tp, &tm);
-        fp[5 + j] = tp + b.own_up[j];
-        fm[5 + j] = tm + b.own_dn[j];
+        side_at(b, a->p[j], &tp, &tm, 0);
+        fp[j] = a->own_up[j] + tp;
+        fm[j] = a->own_dn[j] + tm;
+        side_at(a, b->p[j], &tp, &tm, 0);
+        fp[5 + j] = tp + b->own_up[j];
+        fm[5 + j] = tm + b->own_dn[j];
     }
-    /* Walking right the scalar takes, among equal breakpoints, side b's
+    /* Walking right the scalar stops at the first breakpoint x > m with
+     * F'(x-) > 0 (a zero inside the piece before x) or F'(x+) >= 0 (at x);
+     * F'(x-) <= F'(x+) (exact end constants, or one regime value on both
+     * sides), so the stop is the first x with F'(x+) >= 0, and its F'(x-)
+     * tells which. Among equal breakpoints the scalar takes side b's
      * first, else side a's first; walking left side b's last, else a's
      * last: the order of the updates below reproduces that. */
 #pragma GCC unroll 16
     for (int i = 0; i < 10; i++) {
         int j = i < 5 ? 4 - i : 14 - i; /* a4..a0, b4..b0 */
-        vd x = j < 5 ? a.p[j] : b.p[j - 5];
-        wb_mask rootj = lt(zero, fm[j]);
-        wb_mask stop = mand(lt(m, x), mor(rootj, le(zero, fp[j])));
-        wb_mask upd = mand(stop, le(x, best_r));
+        vd x = j < 5 ? a->p[j] : b->p[j - 5];
+        wb_mask upd = mle(mle(lt(m, x), zero, fp[j]), x, best_r);
         best_r = sel(upd, x, best_r);
-        root_r = mor(mand(upd, rootj), mandn(upd, root_r));
+        fm_r = sel(upd, fm[j], fm_r);
     }
 #pragma GCC unroll 16
     for (int j = 0; j < 10; j++) { /* a0..a4, b0..b4 */
-        vd x = j < 5 ? a.p[j] : b.p[j - 5];
-        wb_mask rootj = lt(fp[j], zero);
-        wb_mask stop = mand(lt(x, m), mor(rootj, le(fm[j], zero)));
-        wb_mask upd = mand(stop, le(best_l, x));
+        vd x = j < 5 ? a->p[j] : b->p[j - 5];
+        wb_mask upd = mle(mle(lt(x, m), fm[j], zero), best_l, x);
         best_l = sel(upd, x, best_l);
-        root_l = mor(mand(upd, rootj), mandn(upd, root_l));
+        fp_l = sel(upd, fp[j], fp_l);
     }
+    *best_r_out = best_r;
+    *fm_r_out = fm_r;
+    *best_l_out = best_l;
+    *fp_l_out = fp_l;
+}
+
+/* The lanes' middle derivatives from their sides a, b and target m.
+ * distinct = 1 when any_equal found no equal values in any lane. */
+static inline __attribute__((always_inline)) vd solve_sides(vside *a, vside *b, vd m, int distinct)
+{
+    side_ends(a, distinct);
+    side_ends(b, distinct);
+    vd ap, am, bp, bm;
+    side_at(a, m, &ap, &am, distinct);
+    side_at(b, m, &bp, &bm, distinct);
+    vd fpm = ap + bp, fmm = am + bm;
+
+    /* Every breakpoint: F' just left and right, the stops of both walks. */
+    vd inf = splat(INFINITY), zero = splat(0.0);
+    vd best_r = inf, best_l = -inf, fm_r = zero, fp_l = zero;
+    if (distinct) {
+        /* No two breakpoints are equal in any lane, so the order of the
+         * updates is free: F' at each breakpoint goes straight into both
+         * walks (below), and nothing of it stays live. */
+#pragma GCC unroll 16
+        for (int j = 0; j < 10; j++) {
+            vd x = j < 5 ? a->p[j] : b->p[j - 5], tp, tm, fpj, fmj;
+            if (j < 5) {
+                side_at(b, x, &tp, &tm, 1);
+                fpj = a->own_up[j] + tp;
+                fmj = a->own_dn[j] + tm;
+            } else {
+                side_at(a, x, &tp, &tm, 1);
+                fpj = tp + b->own_up[j - 5];
+                fmj = tm + b->own_dn[j - 5];
+            }
+            wb_mask upd = mle(mle(lt(m, x), zero, fpj), x, best_r);
+            best_r = sel(upd, x, best_r);
+            fm_r = sel(upd, fmj, fm_r);
+            upd = mle(mle(lt(x, m), fmj, zero), best_l, x);
+            best_l = sel(upd, x, best_l);
+            fp_l = sel(upd, fpj, fp_l);
+        }
+    } else {
+        solve_walks(a, b, m, &best_r, &fm_r, &best_l, &fp_l);
+    }
+
+    wb_mask root_r = lt(zero, fm_r), root_l = lt(fp_l, zero);
     /* The piece before the right stop and after the left stop. */
     vd prev_r = -inf, next_l = inf;
 #pragma GCC unroll 16
     for (int i = 0; i < 10; i++) {
-        vd x = i < 5 ? a.p[4 - i] : b.p[9 - i]; /* a4..a0, b4..b0: last wins */
-        wb_mask upd = mand(lt(x, best_r), le(prev_r, x));
+        vd x = i < 5 ? a->p[4 - i] : b->p[9 - i]; /* a4..a0, b4..b0: last wins */
+        wb_mask upd = mle(lt(x, best_r), prev_r, x);
         prev_r = sel(upd, x, prev_r);
-        x = i < 5 ? a.p[i] : b.p[i - 5]; /* a0..a4, b0..b4: last wins */
-        upd = mand(lt(best_l, x), le(x, next_l));
+        x = i < 5 ? a->p[i] : b->p[i - 5]; /* a0..a4, b0..b4: last wins */
+        upd = mle(lt(best_l, x), x, next_l);
         next_l = sel(upd, x, next_l);
     }
     wb_mask go_r = lt(fpm, splat(0.0));
@@ -310,23 +430,46 @@ static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
 
     /* piece_root of src/window.c on that piece. */
     vd sa, ca, sb, cb;
-    side_regime(&a, stop_x, go_r, &sa, &ca);
-    side_regime(&b, stop_x, go_r, &sb, &cb);
+    wb_mask not_r = mandn(go_r, eq(zero, zero)); /* !go_r */
+    side_regime(a, stop_x, go_r, not_r, &sa, &ca);
+    side_regime(b, stop_x, go_r, not_r, &sb, &cb);
     wb_mask aconst = eq(sa, zero), bconst = eq(sb, zero);
     vd c = sel(aconst, ca, cb);
     vd sr = sel(aconst, sb, sa);
-    vd dr = sel(aconst, b.delta, a.delta);
-    vd y0r = sel(aconst, b.y0, a.y0);
+    vd dr = sel(aconst, b->delta, a->delta);
+    vd y0r = sel(aconst, b->y0, a->y0);
     vd y = sr * vabs(dr) * wb_sqrt(2.0 / (5.0 + 3.0 * sr * c));
     vd x_one = y0r + y;
-    vd da = vabs(a.delta), db = vabs(b.delta);
+    vd da = vabs(a->delta), db = vabs(b->delta);
     vd wa = da / (da + db);
-    vd x_opp = wa * b.y0 + (1.0 - wa) * a.y0;
+    vd x_opp = wa * b->y0 + (1.0 - wa) * a->y0;
     vd x_same = 0.5 * lo + 0.5 * hi;
     vd xr = sel(mor(aconst, bconst), x_one, sel(eq(sa, sb), x_same, x_opp));
     xr = sel(lt(xr, lo), lo, sel(lt(hi, xr), hi, xr));
 
     return sel(go_m, m, sel(is_root, xr, stop_x));
+}
+
+static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
+{
+    vside a, b;
+    vside_init(&a, h2, h1 - h2);
+    vside_init(&b, h3, h4 - h3);
+    vd m = 0.5 * h2 + 0.5 * h3;
+    if (mask_any(any_equal(&a, &b, m)))
+        return solve_sides(&a, &b, m, 0);
+    return solve_sides(&a, &b, m, 1);
+}
+
+void WB_SLOPES_FUNC(size_t n, const double *z, const double *du, double *h)
+{
+    size_t j = 0;
+    for (; j + WB_LANES <= n; j += WB_LANES) {
+        vd hj = (load(z + j + 1) - load(z + j)) / load(du + j);
+        memcpy(h + j, &hj, sizeof hj);
+    }
+    for (; j < n; j++)
+        h[j] = (z[j + 1] - z[j]) / du[j];
 }
 
 void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, const double *h4,
@@ -338,9 +481,10 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
         vd r = solve_lanes(g1, g2, g3, g4);
         memcpy(out + i, &r, sizeof r);
         wb_mask ok = plain_lanes(g1, g2, g3, g4);
-        for (int k = 0; k < WB_LANES; k++)
-            if (!mask_lane(ok, k))
-                out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);
+        if (mask_any(mandn(ok, eq(splat(0.0), splat(0.0))))) /* some lane not ok */
+            for (int k = 0; k < WB_LANES; k++)
+                if (!mask_lane(ok, k))
+                    out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);
     }
     for (; i < n; i++)
         out[i] = l1s_window_b3(h1[i], h2[i], h3[i], h4[i]);
@@ -365,95 +509,124 @@ static inline vd dot_lanes(const vd *a, const vd *b, size_t d)
 
 /* The body, inlined for each small d so that its loops over coordinates
  * unroll (d = 2, 3, 4) and once for the other d. */
+/* Two groups of WB_LANES windows go through each step together (the loops
+ * over g), so that the long chains of square roots and divisions of one
+ * group's Gram-Schmidt overlap the other's. Each group's arithmetic is the
+ * one-group code's, in the same order. */
+enum { FRAME_G = 2 };
+
 static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t d, const double *X,
                                                               size_t ld, const double *du,
                                                               double *E, double *hs, size_t stride,
                                                               int *nb)
 {
-    enum { DMAX = L1S_FRAME_BATCH_DMAX };
+    enum { DMAX = L1S_FRAME_BATCH_DMAX, G = FRAME_G };
     size_t kmax = d < 4 ? d : 4;
-    for (size_t w0 = 0; w0 < nw; w0 += WB_LANES) {
-        vd v[5][DMAX], q[5][DMAX], wv[4][DMAX], e[4][DMAX];
-        size_t lanes = nw - w0 < WB_LANES ? nw - w0 : WB_LANES;
-        for (int j = 0; j < 5; j++)
-            for (size_t c = 0; c < d; c++) {
-                vd t = splat(0.0);
-                for (size_t k = 0; k < lanes; k++)
-                    t[k] = X[c * ld + w0 + k + (size_t)j];
-                v[j][c] = t;
-            }
-        vd vmax = splat(0.0), big = splat(0.0);
-        wb_mask finite = eq(vmax, vmax); /* all true */
-        for (int j = 0; j < 5; j++)
-            for (size_t c = 0; c < d; c++) {
-                q[j][c] = v[j][c] - v[2][c];
-                vd a = vabs(v[j][c]);
-                finite = mand(finite, le(a, splat(1.79769313486231570815e308)));
-                vmax = sel(lt(vmax, a), a, vmax);
-            }
-        for (size_t c = 0; c < d; c++) {
-            wv[0][c] = v[3][c] - v[1][c];
-            wv[1][c] = (v[3][c] - v[2][c]) + (v[1][c] - v[2][c]);
-            wv[2][c] = v[4][c] - v[0][c];
-            wv[3][c] = (v[4][c] - v[2][c]) + (v[0][c] - v[2][c]);
+    for (size_t w00 = 0; w00 < nw; w00 += G * WB_LANES) {
+        vd v[G][5][DMAX], q[G][5][DMAX], wv[G][4][DMAX], e[G][4][DMAX];
+        vd vmax[G], big[G], noise[G], k[G];
+        wb_mask finite[G], plain[G];
+        size_t lanes[G], w0[G];
+        for (int g = 0; g < G; g++) {
+            w0[g] = w00 + (size_t)g * WB_LANES;
+            lanes[g] = w0[g] >= nw ? 0 : nw - w0[g] < WB_LANES ? nw - w0[g] : WB_LANES;
         }
-        vd noise = 0x1p-42 * vmax;
-        for (int i = 0; i < 4; i++)
-            for (size_t c = 0; c < d; c++) {
-                vd a = vabs(wv[i][c]);
-                big = sel(lt(big, a), a, big);
-            }
-        /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
-        wb_mask plain =
-            mor(eq(big, splat(0.0)), mand(le(big, splat(0x1p+500)), le(splat(0x1p-500), big)));
-        for (int f = 0; f < 4; f++)
+        for (int j = 0; j < 5; j++)
             for (size_t c = 0; c < d; c++)
-                e[f][c] = splat(0.0);
-        vd k = splat(0.0);
+                for (int g = 0; g < G; g++)
+                    v[g][j][c] = load_lanes(X + c * ld + w0[g] + (size_t)j, lanes[g], 0.0);
+        for (int g = 0; g < G; g++) {
+            vmax[g] = splat(0.0);
+            big[g] = splat(0.0);
+            finite[g] = eq(vmax[g], vmax[g]); /* all true */
+        }
+        for (int j = 0; j < 5; j++)
+            for (size_t c = 0; c < d; c++)
+                for (int g = 0; g < G; g++) {
+                    q[g][j][c] = v[g][j][c] - v[g][2][c];
+                    vd a = vabs(v[g][j][c]);
+                    finite[g] = mand(finite[g], le(a, splat(1.79769313486231570815e308)));
+                    vmax[g] = sel(lt(vmax[g], a), a, vmax[g]);
+                }
+        for (size_t c = 0; c < d; c++)
+            for (int g = 0; g < G; g++) {
+                wv[g][0][c] = v[g][3][c] - v[g][1][c];
+                wv[g][1][c] = (v[g][3][c] - v[g][2][c]) + (v[g][1][c] - v[g][2][c]);
+                wv[g][2][c] = v[g][4][c] - v[g][0][c];
+                wv[g][3][c] = (v[g][4][c] - v[g][2][c]) + (v[g][0][c] - v[g][2][c]);
+            }
+        for (int g = 0; g < G; g++)
+            noise[g] = 0x1p-42 * vmax[g];
+        for (int i = 0; i < 4; i++)
+            for (size_t c = 0; c < d; c++)
+                for (int g = 0; g < G; g++) {
+                    vd a = vabs(wv[g][i][c]);
+                    big[g] = sel(lt(big[g], a), a, big[g]);
+                }
+        /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
+        for (int g = 0; g < G; g++)
+            plain[g] = mor(eq(big[g], splat(0.0)),
+                           mand(le(big[g], splat(0x1p+500)), le(splat(0x1p-500), big[g])));
+        for (int g = 0; g < G; g++) {
+            for (int f = 0; f < 4; f++)
+                for (size_t c = 0; c < d; c++)
+                    e[g][f][c] = splat(0.0);
+            k[g] = splat(0.0);
+        }
         for (int i = 0; i < 4; i++) {
-            vd *r = wv[i];
-            vd n0 = wb_sqrt(dot_lanes(r, r, d));
-            wb_mask take = mand(lt(noise, n0), lt(k, splat((double)kmax)));
+            vd n0[G], nr[G];
+            wb_mask take[G];
+            for (int g = 0; g < G; g++) {
+                n0[g] = wb_sqrt(dot_lanes(wv[g][i], wv[g][i], d));
+                take[g] = mand(lt(noise[g], n0[g]), lt(k[g], splat((double)kmax)));
+            }
             size_t filled = (size_t)i < kmax ? (size_t)i : kmax; /* slots any lane can hold */
             for (int pass = 0; pass < 2; pass++)
-                for (size_t j = 0; j < filled; j++) {
-                    vd p = dot_lanes(r, e[j], d);
+                for (size_t j = 0; j < filled; j++)
+                    for (int g = 0; g < G; g++) {
+                        vd *r = wv[g][i];
+                        vd p = dot_lanes(r, e[g][j], d);
+                        for (size_t c = 0; c < d; c++)
+                            r[c] = r[c] - p * e[g][j][c];
+                    }
+            for (int g = 0; g < G; g++) {
+                vd *r = wv[g][i];
+                nr[g] = wb_sqrt(dot_lanes(r, r, d));
+                take[g] = mand(take[g], mand(lt(1e-12 * n0[g], nr[g]), lt(noise[g], nr[g])));
+            }
+            /* Before vector i a lane holds at most i frame vectors, so the
+             * slot it fills is at most i. */
+            size_t slots = (size_t)i + 1 < kmax ? (size_t)i + 1 : kmax;
+            for (int g = 0; g < G; g++) {
+                vd *r = wv[g][i];
+                for (size_t f = 0; f < slots; f++) {
+                    wb_mask into = mand(take[g], eq(k[g], splat((double)f)));
                     for (size_t c = 0; c < d; c++)
-                        r[c] = r[c] - p * e[j][c];
+                        e[g][f][c] = sel(into, r[c] / nr[g], e[g][f][c]);
                 }
-            vd nr = wb_sqrt(dot_lanes(r, r, d));
-            take = mand(take, mand(lt(1e-12 * n0, nr), lt(noise, nr)));
+                k[g] = sel(take[g], k[g] + 1.0, k[g]);
+            }
+        }
+        for (int g = 0; g < G; g++) {
+            if (!lanes[g])
+                continue;
+            vd duv[4];
+            for (int j = 0; j < 4; j++)
+                duv[j] = load_lanes(du + w0[g] + (size_t)j, lanes[g], 1.0);
             for (size_t f = 0; f < kmax; f++) {
-                wb_mask into = mand(take, eq(k, splat((double)f)));
+                vd z[5];
+                for (int j = 0; j < 5; j++)
+                    z[j] = dot_lanes(q[g][j], e[g][f], d);
+                for (int j = 0; j < 4; j++) {
+                    vd hj = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
+                    store_lanes(hs + (f * 4 + (size_t)j) * stride + w0[g], hj, lanes[g]);
+                }
                 for (size_t c = 0; c < d; c++)
-                    e[f][c] = sel(into, r[c] / nr, e[f][c]);
+                    store_lanes(E + (f * d + c) * stride + w0[g], e[g][f][c], lanes[g]);
             }
-            k = sel(take, k + 1.0, k);
-        }
-        vd duv[4];
-        for (int j = 0; j < 4; j++) {
-            vd t = splat(1.0);
-            for (size_t l = 0; l < lanes; l++)
-                t[l] = du[w0 + l + (size_t)j];
-            duv[j] = t;
-        }
-        for (size_t f = 0; f < 4; f++) {
-            vd z[5];
-            for (int j = 0; j < 5; j++)
-                z[j] = f < kmax ? dot_lanes(q[j], e[f], d) : splat(0.0);
-            for (int j = 0; j < 4; j++) {
-                vd hj = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
-                for (size_t l = 0; l < lanes; l++)
-                    hs[(f * 4 + (size_t)j) * stride + w0 + l] = hj[l];
-            }
-        }
-        wb_mask ok = mand(finite, plain);
-        for (size_t l = 0; l < lanes; l++) {
-            double *El = E + (w0 + l) * 4 * d;
-            for (size_t f = 0; f < kmax; f++)
-                for (size_t c = 0; c < d; c++)
-                    El[f * d + c] = e[f][c][l];
-            nb[w0 + l] = mask_lane(ok, (int)l) ? (int)k[l] : -1;
+            wb_mask ok = mand(finite[g], plain[g]);
+            for (size_t l = 0; l < lanes[g]; l++)
+                nb[w0[g] + l] = mask_lane(ok, (int)l) ? (int)k[g][l] : -1;
         }
     }
 }

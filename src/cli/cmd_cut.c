@@ -158,10 +158,10 @@ static int measure_curve(const cli_opts *o, cli_out *out, cli_data *dt, cli_prog
     double start = l1s_curve_start(curve), end = l1s_curve_end(curve);
     double t0 = o->from_set ? o->from : start, t1 = o->to_set ? o->to : end;
     int closed = l1s_curve_closed(curve);
-    char b1[32], b2[32], b3[32];
+    char b1[32], b2[32], b3[32], b4[32];
     if (!closed && (t0 < start || t1 > end || t0 > end || t1 < start)) {
         cli_error("measure: [%s, %s] is not inside the curve's domain [%s, %s]", cli_num(t0, b1),
-                  cli_num(t1, b2), cli_num(start, b3), cli_num(end, b1));
+                  cli_num(t1, b2), cli_num(start, b3), cli_num(end, b4));
         l1s_curve_free(curve);
         return CLI_INPUT;
     }
@@ -173,12 +173,22 @@ static int measure_curve(const cli_opts *o, cli_out *out, cli_data *dt, cli_prog
     size_t dim = dt->dim;
     double *integral = malloc(dim * sizeof(double)), length = 0, area = 0;
     l1s_status st = integral ? l1s_curve_integral(curve, t0, t1, integral) : L1S_ERR_NOMEM;
-    if (st == L1S_OK && !o->functional)
+    const char *what = "integral";
+    if (st == L1S_OK && !o->functional) {
+        what = "length";
         st = l1s_curve_length(curve, t0, t1, &length);
+    }
     int has_area = closed && dim == 2 && !o->functional;
-    if (st == L1S_OK && has_area)
+    if (st == L1S_OK && has_area) {
+        what = "area";
         st = l1s_curve_area(curve, &area);
-    if (st != L1S_OK) {
+    }
+    if (st == L1S_ERR_NOT_FINITE) {
+        /* Integrals of coordinates of 1e300 over parameters of 1e300. */
+        cli_error("measure: the %s exceeds the range of double (the coordinates are too large)",
+                  what);
+        rc = CLI_INPUT;
+    } else if (st != L1S_OK) {
         cli_error("measure: %s", l1s_status_message(st));
         rc = CLI_INTERNAL;
     } else {
