@@ -197,7 +197,7 @@ quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int 
     for (int k = 0; k < L; k++)
         sum[k] = pw[k] * sqrt(sum[k]);
     for (int k = 0; k < count; k++)
-        v[k] = sum[k];
+        v[k] = sum[k]; // NOLINT(clang-analyzer-core.uninitialized.Assign): count <= L, all set
 }
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
