@@ -64,7 +64,8 @@ char **cli_column_names(const cli_opts *o, char *const *header, size_t dim)
 int cli_data_load(const cli_opts *o, cli_data *dt, cli_progress *prog)
 {
     memset(dt, 0, sizeof *dt);
-    int rc = cli_table_read(o, o->input, &dt->t, prog);
+    /* The first error in input order: a failing point before a bad row. */
+    int rc = cli_table_read_first(o, o->input, &dt->t, prog, cli_table_point_earlier, o);
     if (rc != CLI_OK)
         return rc;
     cli_table *t = &dt->t;
@@ -206,19 +207,8 @@ int cli_fit_failed(const cli_opts *o, const cli_data *dt, l1s_status st, const l
                   o->command, cli_method_name(o->method), status, iterations);
         return CLI_INTERNAL;
     }
-    case L1S_ERR_NOMEM:
-    case L1S_ERR_THREAD:
-    case L1S_ERR_OVERFLOW:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
-    case L1S_ERR_ORDER:
-    case L1S_ERR_ARG:
-    case L1S_ERR_DIM:
-        cli_error("%s: %s", o->command, l1s_status_message(st));
-        return CLI_INPUT;
     default:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
+        return cli_fit_other_failed(o->command, st);
     }
     cli_table_error(t, i, CLI_NO_COL, "fit failed: %s", l1s_status_message(st));
     return CLI_INPUT;

@@ -22,6 +22,7 @@
 
 #include <mpi.h>
 
+#include "fitmsg.h"
 #include "l1spline/l1spline_mpi.h"
 #include "mpi_cli.h"
 
@@ -60,7 +61,13 @@ static int all_ok(int rc)
 {
     int bad = rc != CLI_OK, any = 0;
     MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    return !any;
+    return !any && rc == CLI_OK; /* rc == CLI_OK is implied; it shows the analyzer so */
+}
+
+/* A byte offset in a file (computed in 64-bit unsigned) as MPI-IO's type. */
+static MPI_Offset file_offset(uint64_t bytes)
+{
+    return (MPI_Offset)bytes;
 }
 
 static void help(void)
@@ -109,8 +116,9 @@ static int read_records(run *R, uint64_t first, uint64_t count, double *out)
         SAY(R, "out of memory");
         return CLI_INTERNAL;
     }
-    MPI_Offset at = (MPI_Offset)(R->data_start + first * rec);
-    for (uint64_t k = 0, done = 0; k < rounds; k++) {
+    MPI_Offset at = file_offset(R->data_start + first * rec);
+    uint64_t done = 0;
+    for (uint64_t k = 0; k < rounds; k++) {
         size_t here = bytes - done < IO_ROUND ? (size_t)(bytes - done) : IO_ROUND;
         MPI_Status ms;
         if (MPI_File_read_at_all(R->in, at + (MPI_Offset)done, raw + done, (int)here, MPI_BYTE,
@@ -122,7 +130,9 @@ static int read_records(run *R, uint64_t first, uint64_t count, double *out)
             err = 1;
         done += here;
     }
-    for (uint64_t i = 0; i < count * R->cols; i++) {
+    if (done != bytes)
+        err = 1;
+    for (uint64_t i = 0; !err && i < bytes / (uint64_t)R->itemsize; i++) { /* count * cols */
         unsigned char *b = raw + i * (size_t)R->itemsize;
         if (R->swap)
             swap_bytes(b, (size_t)R->itemsize);
@@ -153,7 +163,7 @@ static void read_one(run *R, uint64_t record, double *out)
     if (R->cols > 64)
         return;
     MPI_Status ms;
-    if (MPI_File_read_at(R->in, (MPI_Offset)(R->data_start + record * rec), b, (int)rec, MPI_BYTE,
+    if (MPI_File_read_at(R->in, file_offset(R->data_start + record * rec), b, (int)rec, MPI_BYTE,
                          &ms) != MPI_SUCCESS)
         return;
     for (uint64_t c = 0; c < R->cols; c++) {
@@ -456,7 +466,7 @@ static int write_table(run *R, MPI_File out, const table *t, uint64_t first, uin
                        t->deriv + (size_t)(j - 1) * block + r * t->dim, t->dim * sizeof(double));
         }
         to_le(blk, here * ncols);
-        MPI_Offset at = (MPI_Offset)(hlen + (first + lo) * ncols * sizeof(double));
+        MPI_Offset at = file_offset(hlen + (first + lo) * ncols * sizeof(double));
         MPI_Status ms;
         if (MPI_File_write_at_all(out, at, blk, (int)(here * ncols * sizeof(double)), MPI_BYTE,
                                   &ms) != MPI_SUCCESS)
@@ -509,6 +519,14 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
     int rc = fit_status(st);
     if (R->rank != 0)
         return rc;
+    /* A duplicate, or a parametric fit's failure at a point (a lost chord,
+     * an overflow): fitmsg.c's words. */
+    if (!o->functional || st == L1S_ERR_DUPLICATE) {
+        cli_where at = {R->name, 1, NULL, NULL};
+        int point_rc = cli_point_failed(&at, st, (size_t)i);
+        if (point_rc >= 0)
+            return point_rc;
+    }
     switch (st) {
     case L1S_ERR_NOT_INCREASING:
         if (o->functional && i > 0) {
@@ -520,14 +538,7 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
         }
         break;
     case L1S_ERR_DUPLICATE:
-        if (i > 0) {
-            cli_error_rec(R->name, (size_t)i, CLI_NO_COL,
-                          "duplicate point: equal to the previous point %s (use "
-                          "--drop-duplicates to drop it)",
-                          where(i - 1, w));
-            return CLI_INPUT;
-        }
-        break;
+        break; /* at point 0: below */
     case L1S_ERR_PERIOD: {
         size_t c = rep->column < m ? rep->column : 0;
         read_one(R, n - 1, ri);
@@ -553,30 +564,45 @@ static int fit_failed(run *R, l1s_status st, const l1s_report *rep, uint64_t n)
         cli_error_rec(R->name, (size_t)i, rep->column < m ? first + rep->column : CLI_NO_COL,
                       "not a finite number");
         return CLI_INPUT;
-    case L1S_ERR_NOMEM:
-    case L1S_ERR_THREAD:
-    case L1S_ERR_OVERFLOW:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
-    case L1S_ERR_ORDER:
-    case L1S_ERR_ARG:
-    case L1S_ERR_DIM:
-        cli_error("%s: %s", o->command, l1s_status_message(st));
-        return CLI_INPUT;
     default:
-        cli_error("fit failed: %s", l1s_status_message(st));
-        return CLI_INTERNAL;
+        return cli_fit_other_failed(o->command, st);
     }
     cli_error_rec(R->name, (size_t)i, CLI_NO_COL, "fit failed: %s", l1s_status_message(st));
     return rc;
 }
 
+/* The first duplicate point (a row equal to the one before it; `before`:
+ * the row before v, or NULL) among records [first, min(first + count,
+ * end)) of this rank, over all the ranks: UINT64_MAX if none. */
+static uint64_t first_duplicate(const run *R, const double *v, const double *before, uint64_t first,
+                                uint64_t count, uint64_t end)
+{
+    size_t cols = (size_t)R->cols;
+    uint64_t mine = UINT64_MAX, best = UINT64_MAX;
+    for (uint64_t i = 0; i < count && first + i < end && mine == UINT64_MAX; i++) {
+        const double *row = v + i * cols, *prev = i ? row - cols : before;
+        size_t c = 0;
+        while (prev && c < cols && row[c] == prev[c])
+            c++;
+        if (prev && c == cols)
+            mine = first + i;
+    }
+    MPI_Allreduce(&mine, &best, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+    return best;
+}
+
 /* The first non-finite input value over the ranks, reported as the reader
- * of `l1spline fit` does. */
-static int check_finite(run *R, const double *v, uint64_t first, uint64_t count)
+ * of `l1spline fit` does: after a duplicate point before it in an open
+ * parametric fit, which is then the message (the first error in input
+ * order). */
+static int check_finite(run *R, const double *v, const double *before, uint64_t first,
+                        uint64_t count)
 {
     uint64_t mine[3] = {UINT64_MAX, 0, 0};
     for (uint64_t i = 0; i < count * R->cols; i++)
+        /* read_records filled these count * cols values (it read count *
+         * cols * itemsize bytes); the analyzer does not relate the products. */
+        // NOLINTNEXTLINE(clang-analyzer-core.CallAndMessage)
         if (!isfinite(v[i])) {
             mine[0] = first + i / R->cols;
             mine[1] = i % R->cols;
@@ -593,6 +619,14 @@ static int check_finite(run *R, const double *v, uint64_t first, uint64_t count)
     if (R->rank == who)
         memcpy(best, mine, sizeof best);
     MPI_Bcast(best, 3, MPI_UINT64_T, who, MPI_COMM_WORLD);
+    const cli_opts *o = &R->o;
+    if (!o->functional && !o->closed && !o->drop_duplicates) {
+        uint64_t dup = first_duplicate(R, v, before, first, count, best[0]);
+        cli_where at = {R->name, 1, NULL, NULL};
+        if (dup != UINT64_MAX &&
+            (R->rank != 0 || cli_point_failed(&at, L1S_ERR_DUPLICATE, (size_t)dup) >= 0))
+            return CLI_INPUT;
+    }
     if (R->rank == 0)
         cli_error_rec(R->name, (size_t)best[0], (size_t)best[1], "not a finite number: %s",
                       best[2] == 0   ? "nan"
@@ -659,20 +693,21 @@ static int fit_file(run *R)
     uint64_t lo = r * q + (r < rem ? r : rem), hi = lo + q + (r < rem ? 1 : 0);
     uint64_t from = lo > 0 ? lo - 1 : 0, count = hi - from;
     size_t cols = (size_t)R->cols, local = (size_t)(hi - lo), skip = (size_t)(lo - from);
-    size_t dim = o->functional ? cols - 1 : cols, K = (size_t)o->order;
+    const int functional = o->functional;
+    size_t dim = functional ? cols - 1 : cols, K = (size_t)o->order;
     double *v = malloc(((size_t)count ? (size_t)count : 1) * cols * sizeof(double));
-    double *x = o->functional ? malloc((local ? local : 1) * sizeof(double)) : NULL;
-    double *y = o->functional ? malloc((local ? local : 1) * dim * sizeof(double)) : NULL;
+    double *x = functional ? malloc((local ? local : 1) * sizeof(double)) : NULL;
+    double *y = functional ? malloc((local ? local : 1) * dim * sizeof(double)) : NULL;
     double *u = malloc((local ? local : 1) * sizeof(double));
     double *deriv = malloc((local ? local : 1) * dim * K * sizeof(double));
-    if (!all_ok(v && u && deriv && (!o->functional || (x && y)) ? CLI_OK : CLI_INTERNAL)) {
+    if (!all_ok(v && u && deriv && (!functional || (x && y)) ? CLI_OK : CLI_INTERNAL)) {
         SAY(R, "out of memory");
         rc = CLI_INTERNAL;
         goto free_fail;
     }
     if ((rc = read_records(R, from, count, v)) != CLI_OK)
         goto free_fail;
-    if ((rc = check_finite(R, v + skip * cols, lo, local)) != CLI_OK)
+    if ((rc = check_finite(R, v + skip * cols, skip ? v : NULL, lo, local)) != CLI_OK)
         goto free_fail;
     R->t_read = MPI_Wtime() - t0;
     t0 = MPI_Wtime();
@@ -681,7 +716,7 @@ static int fit_file(run *R)
     l1s_report rep;
     l1s_status st;
     const double *pts = v + skip * cols;
-    if (o->functional) {
+    if (functional) {
         for (size_t i = 0; i < local; i++) {
             x[i] = pts[i * cols];
             memcpy(y + i * dim, pts + i * cols + 1, dim * sizeof(double));
