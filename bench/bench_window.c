@@ -184,7 +184,7 @@ static void bm_order_step(gb_state *st, void *user)
     /* Steps: of the abscissae (functional), chords (curve). */
     for (size_t i = 0; i + 1 < n; i++)
         u[i] = d == 1 ? x[i + 1] - x[i] : l1s_chord(v + 3 * i, v + 3 * (i + 1), 3);
-    l1s_seq s = {n, d, u, 0, d == 1 ? L1S_FRAME_AXES : L1S_FRAME_LOCAL};
+    l1s_seq s = {n, d, u, 0, d == 1 ? L1S_FRAME_AXES : L1S_FRAME_LOCAL, NULL};
     l1s_order_step(&s, v, out, 0, n, work);
     while (gb_keep_running(st)) {
         l1s_order_step(&s, v, out, 0, n, work);

@@ -121,7 +121,7 @@ static l1s_status block_fit(int functional, size_t left, size_t n, size_t right,
     }
     if ((st = block_steps(rows, d, v, du_in, o.param, du, r)) != L1S_OK)
         goto done;
-    l1s_seq s = {rows, d, du, 0, functional ? L1S_FRAME_AXES : o.frame};
+    l1s_seq s = {rows, d, du, 0, functional ? L1S_FRAME_AXES : o.frame, NULL};
     const double *in = v;
     size_t own = n * d;
     for (size_t j = 1; j <= k && st == L1S_OK; j++) {

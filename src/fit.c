@@ -111,14 +111,14 @@ static l1s_status prepare_functional(size_t n, size_t m, const double *x, const 
                 return l1s_fail(r, L1S_ERR_PERIOD, n - 1, c);
         knots = n - 1;
     }
-    /* Closed: the n - 1 steps include the closing one, x[n-1] - x[n-2]. */
-    if (!(p->owned_du = param_steps(x, n)))
-        return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
+    /* The steps are x's differences, taken where the kernel reads them (no
+     * array of n steps: the fit's memory stays input + output). Closed: the
+     * n - 1 steps include the closing one, x[n-1] - x[n-2]. */
     p->pts = y;
     p->u = x;
     p->rows = n;
     p->period_end = x[n - 1];
-    p->seq = (l1s_seq){knots, m, p->owned_du, p->opt.closed != 0, L1S_FRAME_AXES};
+    p->seq = (l1s_seq){knots, m, NULL, p->opt.closed != 0, L1S_FRAME_AXES, x};
     return L1S_OK;
 }
 
@@ -194,8 +194,8 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     } else {
         if (u_buf)
             memcpy(u_buf, u, n * sizeof(double));
-        if (!(p->owned_du = param_steps(u, n)))
-            return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
+        /* The caller's parameters: their differences are the steps, taken
+         * where they are read (as for functional data). */
     }
     size_t knots = m;
     /* u holds m >= 2 values here (the caller's, or the chordal ones above). */
@@ -218,7 +218,8 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     p->pts = pts;
     p->rows = m;
     p->period_end = period_end;
-    p->seq = (l1s_seq){knots, d, p->owned_du, p->opt.closed != 0, p->opt.frame};
+    p->seq =
+        (l1s_seq){knots, d, p->owned_du, p->opt.closed != 0, p->opt.frame, p->owned_du ? NULL : u};
     p->u = u;
     return L1S_OK;
 }
@@ -235,8 +236,13 @@ static l1s_status run_method(const prep *p, l1s_method_fn method, void *ctx, dou
                              l1s_report *r)
 {
     const l1s_seq *s = &p->seq;
-    l1s_sequence seq = {s->n, s->d, s->du, s->closed, s->frame};
+    /* A method takes the steps as an array (l1s_sequence). */
+    double *du = s->du ? NULL : param_steps(s->x, s->n + (s->closed != 0));
+    if (!s->du && !du)
+        return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
+    l1s_sequence seq = {s->n, s->d, s->du ? s->du : du, s->closed, s->frame};
     l1s_status st = method(ctx, &seq, p->pts, p->opt.order, deriv, r);
+    free(du);
     return st == L1S_OK ? st : knot_failure(p, st, r);
 }
 

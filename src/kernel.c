@@ -266,6 +266,23 @@ void l1s_kernel_short(size_t m, size_t d, l1s_frame frame, const double *du, con
     solve_points(m, d, frame, du, v, out, 0, work);
 }
 
+/* Step q of s (kernel.h: du, or the differences of x). */
+static inline double seq_step(const l1s_seq *s, size_t q)
+{
+    return s->du ? s->du[q] : s->x[q + 1] - s->x[q];
+}
+
+/* Steps first..first+count-1 of s: du itself, or their differences of x in
+ * buf (count doubles). */
+static const double *seq_steps(const l1s_seq *s, size_t first, size_t count, double *buf)
+{
+    if (s->du)
+        return s->du + first;
+    for (size_t j = 0; j < count; j++)
+        buf[j] = s->x[first + j + 1] - s->x[first + j];
+    return buf;
+}
+
 /* Window of knot i of a closed sequence: indices and steps wrap. */
 static void closed_window(const l1s_seq *s, const double *in, size_t i, double du4[4],
                           const double *v5[5])
@@ -276,7 +293,7 @@ static void closed_window(const l1s_seq *s, const double *in, size_t i, double d
     for (int j = 0; j < 5; j++) {
         v5[j] = in + q * s->d;
         if (j < 4)
-            du4[j] = s->du[q];
+            du4[j] = seq_step(s, q);
         q = q + 1 == n ? 0 : q + 1;
     }
 }
@@ -292,7 +309,8 @@ static void window_rows(const l1s_seq *s, const double *in, double *out, size_t 
         size_t first = l1s_window_of(i, n, &slot);
         for (int j = 0; j < 5; j++)
             v5[j] = in + (first + (size_t)j) * d;
-        const double *du4 = s->du + first;
+        double buf4[4];
+        const double *du4 = seq_steps(s, first, 4, buf4);
         if (slot < 0) {
             l1s_kernel_window(d, s->frame, du4, v5, out + i * d, NULL, work);
         } else {
@@ -319,17 +337,17 @@ static void window_rows(const l1s_seq *s, const double *in, double *out, size_t 
 static void axes_interior(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi)
 {
     size_t d = s->d;
-    const double *du = s->du;
-    double h[AXES_BATCH + 3], b[AXES_BATCH];
+    double h[AXES_BATCH + 3], b[AXES_BATCH], dub[AXES_BATCH + 3];
     for (size_t c = 0; c < d; c++)
         for (size_t i0 = lo; i0 < hi; i0 += AXES_BATCH) {
             size_t nw = hi - i0 < AXES_BATCH ? hi - i0 : AXES_BATCH;
+            const double *du = seq_steps(s, i0 - 2, nw + 3, dub); /* steps i0-2.. */
             if (d == 1) {
-                l1s_slopes_batch(nw + 3, in + i0 - 2, du + i0 - 2, h);
+                l1s_slopes_batch(nw + 3, in + i0 - 2, du, h);
             } else {
                 for (size_t j = 0; j < nw + 3; j++) {
                     size_t q = i0 - 2 + j;
-                    h[j] = (in[(q + 1) * d + c] - in[q * d + c]) / du[q];
+                    h[j] = (in[(q + 1) * d + c] - in[q * d + c]) / du[j];
                 }
             }
             /* b is written by the batch before it is read. */
@@ -362,8 +380,10 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
         for (size_t r = 0; r < nw + 4; r++)
             for (size_t c = 0; c < d; c++)
                 X[c * (FRAME_BATCH + 4) + r] = in[(i0 - 2 + r) * d + c];
-        int vec = l1s_frame5_batch(nw, d, X, FRAME_BATCH + 4, s->du + i0 - 2, E, &hs[0][0][0],
-                                   FRAME_BATCH, nbw);
+        double dub[FRAME_BATCH + 4];
+        const double *duw = seq_steps(s, i0 - 2, nw + 3, dub); /* steps i0-2.. */
+        int vec =
+            l1s_frame5_batch(nw, d, X, FRAME_BATCH + 4, duw, E, &hs[0][0][0], FRAME_BATCH, nbw);
         int maxnb = 0;
         for (size_t w = 0; w < nw; w++) {
             if (!vec || nbw[w] < 0) {
@@ -371,7 +391,7 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
                 const double *v5[5];
                 for (int j = 0; j < 5; j++)
                     v5[j] = in + (first + (size_t)j) * d;
-                int nb = frame_and_slopes(5, d, s->du + first, v5, Ew, one, work);
+                int nb = frame_and_slopes(5, d, duw + (first - (i0 - 2)), v5, Ew, one, work);
                 nbw[w] = nb;
                 for (int f = 0; f < 4; f++)
                     for (int j = 0; j < 4; j++)
@@ -445,7 +465,9 @@ void l1s_order_step(const l1s_seq *s, const double *in, double *out, size_t lo, 
             v[k] = in + k * d;
             o[k] = (k >= lo && k < hi) ? out + k * d : scratch;
         }
-        l1s_kernel_short(n, d, s->frame, s->du, v, o, work);
+        double buf4[4];
+        l1s_kernel_short(n, d, s->frame, seq_steps(s, 0, n - 1 + (s->closed != 0), buf4), v, o,
+                         work);
         return;
     }
     /* The interior in batches, the first and last two rows window by window. */

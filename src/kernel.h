@@ -24,6 +24,10 @@ typedef struct l1s_seq {
                          of the sequence starts. */
     int closed;       /* windows wrap around */
     l1s_frame frame;  /* local frame or raw axes */
+    const double *x;  /* with du == NULL: the steps are x[i+1] - x[i] (n - 1
+                         open, n closed: x has n + closed entries), computed
+                         where they are read, with du's bits (functional
+                         fits: the abscissae, so a fit needs no step array) */
 } l1s_seq;
 
 /* Doubles of scratch the kernel needs for dimension d (per thread). */

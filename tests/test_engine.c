@@ -55,7 +55,7 @@ static void problem_make(problem *p, eng_rng *r, eng_kind kind, size_t n, size_t
     assert_non_null(p->out);
     eng_curve(r, kind, n, d, p->pts);
     eng_chords(n, d, p->pts, p->u);
-    p->s = (l1s_seq){n, d, p->u, closed, frame};
+    p->s = (l1s_seq){n, d, p->u, closed, frame, NULL};
     p->order = order;
     assert_int_equal(l1s_engine_serial(&p->s, order, p->pts, p->ref), L1S_OK);
 }
@@ -229,6 +229,75 @@ static void test_fit_api(void **state)
     }
 }
 
+/* Functional fits and fits on caller parameters take their steps as the
+ * differences of x (or u) where the kernel reads them (kernel.h), without
+ * an array: the same bits as every engine given the array of those steps,
+ * open and closed (periodic), d = 1..3, K = 1..3, sizes across the short,
+ * end and batched paths. */
+static void test_steps_from_x(void **state)
+{
+    (void)state;
+    eng_rng r = {77};
+    static const size_t sizes[] = {2, 3, 4, 5, 6, 9, 300, 5000};
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++)
+        for (size_t d = 1; d <= 3; d++)
+            for (int closed = 0; closed <= 1; closed++)
+                for (int order = 1; order <= 3; order++) {
+                    size_t n = sizes[si];
+                    if (closed && n < 3)
+                        continue;
+                    size_t knots = closed ? n - 1 : n, cells = (size_t)order * n * d;
+                    double *x = malloc(n * sizeof(double)), *y = malloc(n * d * sizeof(double));
+                    double *du = malloc(n * sizeof(double)), *ref = malloc(cells * sizeof(double));
+                    double *out = malloc(cells * sizeof(double));
+                    assert_true(x && y && du && ref && out);
+                    x[0] = eng_uniform(&r, -3, 3);
+                    for (size_t i = 1; i < n; i++)
+                        x[i] = x[i - 1] + eng_uniform(&r, 0.01, 2);
+                    eng_curve(&r, ENG_WALK, n, d, y);
+                    if (closed)
+                        memcpy(y + (n - 1) * d, y, d * sizeof(double));
+                    for (size_t i = 0; i + 1 < n; i++)
+                        du[i] = x[i + 1] - x[i];
+                    l1s_seq s = {knots, d, du, closed, L1S_FRAME_AXES, NULL};
+                    assert_int_equal(l1s_engine_serial(&s, order, y, ref), L1S_OK);
+                    l1s_options o;
+                    l1s_options_init(&o);
+                    o.order = order;
+                    o.closed = closed;
+                    static const l1s_engine engines[] = {L1S_ENGINE_SERIAL, L1S_ENGINE_BATCH,
+                                                         L1S_ENGINE_PIPELINE};
+                    for (size_t e = 0; e < 3; e++) {
+                        o.engine = engines[e];
+                        o.threads = e ? 2 : 0;
+                        memset(out, 0xff, cells * sizeof(double));
+                        assert_int_equal(l1s_fit_functional(n, d, x, y, &o, out, NULL), L1S_OK);
+                        /* Rows: knots, then (closed) the repeat row, D^j of knot 0. */
+                        for (int j = 0; j < order; j++) {
+                            assert_memory_equal(out + (size_t)j * n * d,
+                                                ref + (size_t)j * knots * d,
+                                                knots * d * sizeof(double));
+                            if (closed)
+                                assert_memory_equal(out + (size_t)j * n * d + knots * d,
+                                                    ref + (size_t)j * knots * d,
+                                                    d * sizeof(double));
+                        }
+                        if (closed)
+                            continue; /* caller parameters need the repeat's period: below */
+                        o.frame = L1S_FRAME_AXES;
+                        memset(out, 0xff, cells * sizeof(double));
+                        assert_int_equal(l1s_fit_curve(n, d, y, x, &o, NULL, out, NULL), L1S_OK);
+                        assert_memory_equal(out, ref, cells * sizeof(double));
+                        o.frame = L1S_FRAME_LOCAL;
+                    }
+                    free(x);
+                    free(y);
+                    free(du);
+                    free(ref);
+                    free(out);
+                }
+}
+
 /* Every pipeline worker is joined when the call returns. */
 static void test_pipeline_joins(void **state)
 {
@@ -251,12 +320,12 @@ static void test_arguments(void **state)
 {
     (void)state;
     double du[2] = {1, 1}, pts[3] = {0, 1, 0}, out[3];
-    l1s_seq s = {3, 1, du, 0, L1S_FRAME_AXES};
+    l1s_seq s = {3, 1, du, 0, L1S_FRAME_AXES, NULL};
     assert_int_equal(l1s_engine_batch(NULL, 1, pts, out, 2, 1), L1S_ERR_NULL);
     assert_int_equal(l1s_engine_batch(&s, 1, NULL, out, 2, 1), L1S_ERR_NULL);
     assert_int_equal(l1s_engine_pipeline(&s, 1, pts, NULL, 2, 1, 0), L1S_ERR_NULL);
     assert_int_equal(l1s_engine_batch(&s, 0, pts, out, 2, 1), L1S_ERR_ORDER);
-    l1s_seq one = {1, 1, du, 0, L1S_FRAME_AXES};
+    l1s_seq one = {1, 1, du, 0, L1S_FRAME_AXES, NULL};
     assert_int_equal(l1s_engine_batch(&one, 1, pts, out, 2, 1), L1S_ERR_TOO_FEW);
     assert_int_equal(l1s_engine_pipeline(&one, 1, pts, out, 2, 1, 0), L1S_ERR_TOO_FEW);
     assert_int_equal(l1s_engine_pipeline(&s, L1S_MAX_ORDER + 1, pts, out, 2, 1, 0), L1S_ERR_ORDER);
@@ -277,7 +346,7 @@ int main(void)
         cmocka_unit_test(test_matrix_open),     cmocka_unit_test(test_matrix_closed),
         cmocka_unit_test(test_short_sequences), cmocka_unit_test(test_large),
         cmocka_unit_test(test_fit_api),         cmocka_unit_test(test_pipeline_joins),
-        cmocka_unit_test(test_arguments),
+        cmocka_unit_test(test_arguments),       cmocka_unit_test(test_steps_from_x),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

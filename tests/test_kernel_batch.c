@@ -144,8 +144,8 @@ static void test_interior_matches_windows(void **state)
                                 double c = l1s_chord(p + i * d, p + ((i + 1) % n) * d, d);
                                 du[i] = (frame && c > 0) ? c : oracle_rng_range(&g, 0.5, 1.5);
                             }
-                            l1s_seq s = {n, d, du, closed,
-                                         frame ? L1S_FRAME_LOCAL : L1S_FRAME_AXES};
+                            l1s_seq s = {
+                                n, d, du, closed, frame ? L1S_FRAME_LOCAL : L1S_FRAME_AXES, NULL};
                             bad += check_sequence(&s, p, &g);
                             sequences++;
                             free(p);

@@ -125,7 +125,7 @@ static void test_dependencies(void **state)
                 for (int closed = 0; closed <= 1; closed++) {
                     size_t n = lengths[a];
                     int stages = 1 + (int)((a + b + c) % 4);
-                    l1s_seq s = {n, 1, du, closed, L1S_FRAME_AXES};
+                    l1s_seq s = {n, 1, du, closed, L1S_FRAME_AXES, NULL};
                     tracker t;
                     tracker_init(&t, n, closed, stages, threads[c]);
                     l1s_status st = l1s_pipeline_run(&s, stages, chunks[b], threads[c],
@@ -160,7 +160,7 @@ static void test_failure(void **state)
             for (int fs = 1; fs <= 3; fs++)
                 for (size_t row = 0; row < 400; row += 133) {
                     size_t n = 400;
-                    l1s_seq s = {n, 1, du, closed, L1S_FRAME_AXES};
+                    l1s_seq s = {n, 1, du, closed, L1S_FRAME_AXES, NULL};
                     tracker t;
                     tracker_init(&t, n, closed, 3, threads[c]);
                     t.fail_stage = fs;
@@ -189,7 +189,7 @@ static void test_failure_first(void **state)
     double du[100]; /* the scheduler never reads the steps */
     for (size_t i = 0; i < 100; i++)
         du[i] = 1;
-    l1s_seq s = {100, 1, du, 0, L1S_FRAME_AXES};
+    l1s_seq s = {100, 1, du, 0, L1S_FRAME_AXES, NULL};
     tracker t;
     tracker_init(&t, 100, 0, 3, 1);
     t.fail_stage = 1;
@@ -204,7 +204,7 @@ static void test_arguments(void **state)
 {
     (void)state;
     double du[4] = {1, 1, 1, 1};
-    l1s_seq s = {4, 1, du, 0, L1S_FRAME_AXES};
+    l1s_seq s = {4, 1, du, 0, L1S_FRAME_AXES, NULL};
     tracker t;
     tracker_init(&t, 4, 0, 1, 1);
     assert_int_equal(l1s_pipeline_run(NULL, 1, 1, 1, 0, track, &t), L1S_ERR_NULL);

@@ -191,7 +191,7 @@ static void test_pin(void **state)
         du[i] = 1;
         p[i] = (double)((i * 7919) % 13);
     }
-    l1s_seq s = {200, 1, du, 0, L1S_FRAME_AXES};
+    l1s_seq s = {200, 1, du, 0, L1S_FRAME_AXES, NULL};
     assert_int_equal(l1s_engine_pipeline(&s, 2, p, out, 3, 16, 1), L1S_OK);
     assert_int_equal(sched_getaffinity(0, sizeof after, &after), 0);
     assert_true(CPU_EQUAL(&before, &after));
