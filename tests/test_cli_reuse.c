@@ -459,6 +459,59 @@ static void test_errors(void **state)
         fun);
 }
 
+/* A table that is almost a saved fit is not read as points: a fit with
+ * --corners/--gaps (its piece column), a fit with a column lost or moved,
+ * or without its parameter column (read as points, each would be a curve
+ * in the wrong dimension, silently). --no-from-fit still reads it. */
+static void test_not_quite_a_fit(void **state)
+{
+    (void)state;
+    const char *sq = tc_write_text("square.csv", "x,y\n0,0\n1,0\n2,0\n2,1\n2,2\n1,2\n0,2\n");
+    const char *cut = tc_path("cut.csv");
+    tc_result r;
+    TC_RUN(&r, "fit", "--order", "2", "--corners", "30", "-q", "-o", cut, sq);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    const char *pieces_msg = "%s:1:8: the saved fit has a piece column (fit --corners/--gaps): "
+                             "its pieces are curves of their own, which a saved fit cannot give "
+                             "back; give the points with the same --corners/--gaps instead";
+    expect_bad((const char *const[]){"sample", "--count", "5", cut, NULL}, pieces_msg, cut);
+    expect_bad((const char *const[]){"plot", cut, NULL}, pieces_msg, cut);
+    expect_bad(
+        (const char *const[]){"sample", "--from-fit", "--order", "2", "--count", "5", cut, NULL},
+        pieces_msg, cut);
+    const char *lost = tc_write_text("lost.csv", "u,x,y,d1_y\n0,0,0,1\n1,1,0,1\n2,1,1,0\n");
+    expect_bad((const char *const[]){"sample", "--count", "3", lost, NULL},
+               "%s:1:4: the header names a saved fit's columns but column 4 is 'd1_y', not "
+               "'d1_x' (u, the coordinates, d1_ of each, ..., dK_ of each): a column lost or "
+               "moved? --no-from-fit reads the table as points",
+               lost);
+    const char *tail =
+        tc_write_text("tail.csv", "u,x,y,d1_x,d1_y,d2_x\n0,0,0,1,0,0\n1,1,0,1,0,0\n");
+    expect_bad((const char *const[]){"sample", "--count", "3", tail, NULL},
+               "%s:1:6: the header names a saved fit's columns but ends after 6 columns, not a "
+               "whole D^2 block of 2 coordinates (next: 'd2_y'): a column lost? --no-from-fit "
+               "reads the table as points",
+               tail);
+    const char *nou = tc_write_text("nou.csv", "x,y,d1_x,d1_y\n0,0,1,0\n1,0,1,0\n");
+    expect_bad((const char *const[]){"plot", nou, NULL},
+               "%s:1:1: the header names a saved fit's columns but column 1 is 'x', a "
+               "coordinate ('d1_x' names its derivative): the parameter column (u, or x) is "
+               "missing? --no-from-fit reads the table as points",
+               nou);
+    /* --no-from-fit: the same table as points of 4 coordinates. */
+    TC_RUN(&r, "sample", "--no-from-fit", "--count", "2", lost);
+    assert_int_equal(r.status, 0);
+    /* Points (0,0,0,1), (1,1,0,1), (2,1,1,0): chordal u ends at sqrt 2 + sqrt 3. */
+    const char *head = "u,u,x,y,d1_y\n0,0,0,0,1\n";
+    assert_true(strncmp(r.out, head, strlen(head)) == 0);
+    char *end = NULL;
+    double uend = strtod(r.out + strlen(head), &end);
+    assert_string_equal(end, ",2,1,1,0\n");
+    assert_true(fabsl((long double)uend - (sqrtl(2.0L) + sqrtl(3.0L))) < 1e-15L);
+    tc_free(&r);
+}
+
 /* ---- arc length ---- */
 
 typedef struct hermite {
@@ -604,10 +657,11 @@ static void test_arclength_at(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sample_bits),  cmocka_unit_test(test_plot_bits),
-        cmocka_unit_test(test_queries_bits), cmocka_unit_test(test_open_fit_unchanged),
-        cmocka_unit_test(test_recognition),  cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_arclength),    cmocka_unit_test(test_arclength_at),
+        cmocka_unit_test(test_sample_bits),     cmocka_unit_test(test_plot_bits),
+        cmocka_unit_test(test_queries_bits),    cmocka_unit_test(test_open_fit_unchanged),
+        cmocka_unit_test(test_recognition),     cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_arclength),       cmocka_unit_test(test_arclength_at),
+        cmocka_unit_test(test_not_quite_a_fit),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }

@@ -56,6 +56,31 @@ static int names_layout(const cli_table *t, size_t *d, int *K)
     return 0;
 }
 
+/* Whether name is "dJ_" (J >= 1) followed by something: a derivative
+ * column's name as fit writes it. */
+static int deriv_like(const char *name)
+{
+    if (name[0] != 'd' || name[1] < '1' || name[1] > '9')
+        return 0;
+    const char *s = name + 2;
+    while (*s >= '0' && *s <= '9')
+        s++;
+    return s[0] == '_' && s[1];
+}
+
+/* A header that is a fit's with a last column "piece" (fit --corners or
+ * --gaps wrote it). */
+static int piece_layout(const cli_table *t)
+{
+    if (t->binary || !t->names || t->cols < 4 || strcmp(t->names[t->cols - 1], "piece") != 0)
+        return 0;
+    cli_table head = *t;
+    head.cols--;
+    size_t d;
+    int K;
+    return names_layout(&head, &d, &K);
+}
+
 /* A diagnostic about the table as a whole: at its header (CSV with one),
  * its first data row (CSV), or the file (binary). */
 static void table_note(const cli_table *t, size_t col, const char *msg)
@@ -173,12 +198,82 @@ static char **fit_names(const cli_opts *o, const cli_table *t, size_t d)
     return names;
 }
 
+/* A header naming derivative columns (d1_x, ...) that is not a fit's:
+ * read as points, a saved fit with a column lost or moved would be a
+ * curve in the wrong dimension, silently. The first column that breaks
+ * the layout: 1 if so (the diagnostic is printed), else 0. */
+static int broken_layout(const cli_table *t)
+{
+    if (t->binary || !t->names || t->cols < 3)
+        return 0;
+    size_t w = t->cols, first = 0;
+    for (size_t c = 1; c < w && !first; c++)
+        if (deriv_like(t->names[c]))
+            first = c;
+    if (!first)
+        return 0;
+    char msg[512];
+    size_t d = first - 1;
+    if (is_deriv_name(t->names[first], 1, t->names[0])) {
+        snprintf(msg, sizeof msg,
+                 "the header names a saved fit's columns but column 1 is '%s', a coordinate "
+                 "('%s' names its derivative): the parameter column (u, or x) is missing? "
+                 "--no-from-fit reads the table as points",
+                 t->names[0], t->names[first]);
+        table_note(t, 0, msg);
+        return 1;
+    }
+    if (d == 0) {
+        snprintf(msg, sizeof msg,
+                 "the header names a derivative column ('%s') but no coordinates before it: not "
+                 "a saved fit's columns (u, the coordinates, d1_ of each, ..., dK_ of each); "
+                 "--no-from-fit reads the table as points",
+                 t->names[first]);
+        table_note(t, first, msg);
+        return 1;
+    }
+    for (size_t c = first; c < w; c++) {
+        size_t j = (c - 1) / d, base = (c - 1) % d + 1;
+        if (c == w - 1 && strcmp(t->names[c], "piece") == 0 && (c - 1) % d == 0)
+            break; /* a fit of pieces: piece_layout's message */
+        if (j > L1S_MAX_ORDER || !is_deriv_name(t->names[c], (int)j, t->names[base])) {
+            snprintf(msg, sizeof msg,
+                     "the header names a saved fit's columns but column %zu is '%s', not "
+                     "'d%zu_%s' (u, the coordinates, d1_ of each, ..., dK_ of each): a column "
+                     "lost or moved? --no-from-fit reads the table as points",
+                     c + 1, t->names[c], j, t->names[base]);
+            table_note(t, c, msg);
+            return 1;
+        }
+    }
+    if ((w - 1) % d) {
+        size_t c = w - 1, j = c / d, base = c % d + 1;
+        snprintf(msg, sizeof msg,
+                 "the header names a saved fit's columns but ends after %zu columns, not a "
+                 "whole D^%zu block of %zu coordinates (next: 'd%zu_%s'): a column lost? "
+                 "--no-from-fit reads the table as points",
+                 w, j, d, j, t->names[base]);
+        table_note(t, w - 1, msg);
+        return 1;
+    }
+    return 0;
+}
+
 int cli_fitfile_take(const cli_opts *o, cli_data *dt, int *taken)
 {
     *taken = 0;
     cli_table *t = &dt->t;
     size_t d = 0;
     int K = 0;
+    if (o->from_fit >= 0 && piece_layout(t)) {
+        table_note(t, t->cols - 1,
+                   "the saved fit has a piece column (fit --corners/--gaps): its pieces are "
+                   "curves of their own, which a saved fit cannot give back; give the points "
+                   "with the same --corners/--gaps instead");
+        return CLI_INPUT;
+    }
+    if (o->from_fit == 0 && !names_layout(t, &d, &K) && broken_layout(t))
+        return CLI_INPUT;
     if (o->from_fit < 0 || (o->from_fit == 0 && !names_layout(t, &d, &K)))
         return CLI_OK;
     int rc = layout(o, t, &d, &K);
