@@ -499,6 +499,17 @@ static void test_not_quite_a_fit(void **state)
                "coordinate ('d1_x' names its derivative): the parameter column (u, or x) is "
                "missing? --no-from-fit reads the table as points",
                nou);
+    /* sample's output with derivatives and its arclength column. */
+    const char *smp = tc_path("smp.csv");
+    TC_RUN(&r, "sample", "--order", "1", "--count", "9", "--derivs", "1", "--by", "arclength", "-o",
+           smp, sq);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
+    expect_bad((const char *const[]){"sample", "--count", "3", smp, NULL},
+               "%s:1:6: column 6 is 'arclength', which sample writes, not a saved fit's: a fit "
+               "is the parameter and D^0..D^K only (without the column, the rest is read as "
+               "one); --no-from-fit reads the table as points",
+               smp);
     /* --no-from-fit: the same table as points of 4 coordinates. */
     TC_RUN(&r, "sample", "--no-from-fit", "--count", "2", lost);
     assert_int_equal(r.status, 0);

@@ -198,6 +198,16 @@ static char **fit_names(const cli_opts *o, const cli_table *t, size_t d)
     return names;
 }
 
+/* Whether columns c.. of the header are all ones that sample adds after
+ * the derivatives (arclength, curvature). */
+static int sample_tail(const cli_table *t, size_t c)
+{
+    for (; c < t->cols; c++)
+        if (strcmp(t->names[c], "arclength") != 0 && strcmp(t->names[c], "curvature") != 0)
+            return 0;
+    return 1;
+}
+
 /* A header naming derivative columns (d1_x, ...) that is not a fit's:
  * read as points, a saved fit with a column lost or moved would be a
  * curve in the wrong dimension, silently. The first column that breaks
@@ -236,6 +246,15 @@ static int broken_layout(const cli_table *t)
         size_t j = (c - 1) / d, base = (c - 1) % d + 1;
         if (c == w - 1 && strcmp(t->names[c], "piece") == 0 && (c - 1) % d == 0)
             break; /* a fit of pieces: piece_layout's message */
+        if ((c - 1) % d == 0 && sample_tail(t, c)) {
+            snprintf(msg, sizeof msg,
+                     "column %zu is '%s', which sample writes, not a saved fit's: a fit is the "
+                     "parameter and D^0..D^K only (without the column, the rest is read as "
+                     "one); --no-from-fit reads the table as points",
+                     c + 1, t->names[c]);
+            table_note(t, c, msg);
+            return 1;
+        }
         if (j > L1S_MAX_ORDER || !is_deriv_name(t->names[c], (int)j, t->names[base])) {
             snprintf(msg, sizeof msg,
                      "the header names a saved fit's columns but column %zu is '%s', not "
