@@ -207,6 +207,32 @@ static void test_closed_and_functional(void **state)
     for (size_t r = 0; r < 6; r++)
         assert_true(at(&t, r, 3) == (r < 3 ? 0 : 1));
     tc_table_free(&t);
+    /* Periodic functional data are one period, never cut: a cut is named
+     * at its row and column (once "an argument is out of range", no
+     * place), exit 2, no output. */
+    const char *per = tc_write_text("per.csv", "0,0\n1,1\n2,nan\n3,1\n4,0\n");
+    const char *out = tc_path("per.out.csv");
+    tc_result r;
+    TC_RUN(&r, "fit", "--functional", "--closed", "--gaps", "nan", "-o", out, per);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r,
+                  "%s:3:2: --gaps: periodic (--closed) functional data are one period and "
+                  "cannot be cut, and this row holds a NaN",
+                  per);
+    assert_false(tc_exists(out));
+    tc_free(&r);
+    const char *wide = tc_write_text("wide.csv", "0,0\n1,1\n5,2\n6,0\n");
+    TC_RUN(&r, "sample", "--functional", "--closed", "--gaps", "2", "--count", "3", wide);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r,
+                  "%s:3:1: --gaps: periodic (--closed) functional data are one period and "
+                  "cannot be cut, and x steps by 4 here, more than 2",
+                  wide);
+    tc_free(&r);
+    /* No cut: the period is fitted whole. */
+    TC_RUN(&r, "fit", "--functional", "--closed", "--gaps", "5", "-q", wide);
+    assert_int_equal(r.status, 0);
+    tc_free(&r);
 }
 
 static void test_usage_errors(void **state)

@@ -132,6 +132,32 @@ static int layout(const cli_opts *o, const cli_data *dt, cli_pieces *p)
     return CLI_OK;
 }
 
+/* Periodic functional data are one period: the library refuses to cut
+ * them. The first cut (a NaN, an x step over the --gaps distance) named at
+ * its row and column: 1 if found (the diagnostic is printed). */
+static int closed_functional_cut(const cli_opts *o, const cli_data *dt)
+{
+    size_t m = dt->dim;
+    char a[32], b[32];
+    for (size_t r = 0; r < dt->n; r++) {
+        for (size_t c = 0; c <= m; c++)
+            if (isnan(c ? dt->y[r * m + c - 1] : dt->x[r])) {
+                cli_table_error(&dt->t, r, c,
+                                "--gaps: periodic (--closed) functional data are one period "
+                                "and cannot be cut, and this row holds a NaN");
+                return 1;
+            }
+        if (r && o->gaps == L1S_GAPS_DISTANCE && dt->x[r] - dt->x[r - 1] > o->gap_distance) {
+            cli_table_error(&dt->t, r, 0,
+                            "--gaps: periodic (--closed) functional data are one period and "
+                            "cannot be cut, and x steps by %s here, more than %s",
+                            cli_num(dt->x[r] - dt->x[r - 1], a), cli_num(o->gap_distance, b));
+            return 1;
+        }
+    }
+    return 0;
+}
+
 int cli_fit_pieces(const cli_opts *o, cli_data *dt, cli_pieces *out, cli_progress *prog)
 {
     memset(out, 0, sizeof *out);
@@ -169,6 +195,10 @@ int cli_fit_pieces(const cli_opts *o, cli_data *dt, cli_pieces *out, cli_progres
         cli_table_error(&dt->t, n - 1, CLI_NO_COL,
                         "no piece of 2 distinct points: every piece between the gaps has one "
                         "point or none");
+        return CLI_INPUT;
+    }
+    if (st == L1S_ERR_ARG && dt->x && o->closed && closed_functional_cut(o, dt)) {
+        free(pcs);
         return CLI_INPUT;
     }
     if (st != L1S_OK) {
