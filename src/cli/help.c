@@ -54,7 +54,8 @@ void cli_help_main(void)
     "  --frame local|axes parametric window frame (default local: rotation invariant)\n"           \
     "  --param P          parametric steps: chordal (default; the distance between\n"              \
     "                     points), centripetal (its square root) or uniform (1)\n"                 \
-    "  --drop-duplicates  parametric: drop repeated consecutive points (note on stderr)\n"         \
+    "  --drop-duplicates  parametric: drop repeated consecutive points (a note on\n"               \
+    "                     stderr counts them)\n"                                                   \
     "  --corners ANGLE    parametric: cut the curve at points turning by more than\n"              \
     "                     ANGLE degrees (0 to 180; 0: off); the pieces share the\n"                \
     "                     corner point (G0 there, C^K elsewhere), u continues\n"                   \
@@ -109,11 +110,13 @@ void cli_help_fit(void)
 #define FROM_FIT_OPTIONS                                                                           \
     "  --from-fit         INPUT is a saved fit: the rows of 'l1spline fit' (the\n"                 \
     "                     parameter, then D^0..D^K), built into the spline as they\n"              \
-    "                     are. A CSV whose header names a fit's columns (u, x.., d1_x..,\n"        \
-    "                     .. dK_x..) is one without the flag; without a header (.npy,\n"           \
-    "                     raw) give --order K (raw: --dim is the record, 1 + (K+1) d).\n"          \
-    "                     --closed: the fit ends with its closing repeat (fit writes\n"            \
-    "                     it), --functional as for the fit; other fit options unused\n"            \
+    "                     are. A CSV whose header names a fit's columns (u, x..,\n"                \
+    "                     d1_x.., .. dK_x..) is one without the flag; without a\n"                 \
+    "                     header (.npy, raw) give --order K (raw: --dim is the\n"                  \
+    "                     record, 1 + (K+1) d). --closed: the fit ends with its\n"                 \
+    "                     closing repeat (fit writes it), --functional as for the\n"               \
+    "                     fit; other fit options unused. A fit with a column\n"                    \
+    "                     'piece' (--corners, --gaps) is refused: give the points\n"               \
     "  --no-from-fit      INPUT is points, whatever its header\n"
 
 void cli_help_sample(void)
