@@ -264,6 +264,23 @@ static void test_usage_errors(void **state)
                   z);
     assert_false(tc_exists(tc_path("z.out.csv"))); /* no half-written output */
     tc_free(&r);
+    /* A single row, cut: the file (batch) and the stream say the same,
+     * not "too few points" for one and "no piece" for the other. */
+    const char *single = tc_write_text("single.csv", "1,2\n");
+    const char *const msg = "%s:1:1: no piece of 2 distinct points: every piece between the "
+                            "gaps has one point or none";
+    TC_RUN(&r, "fit", "--gaps", "nan", single);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r, msg, single);
+    tc_free(&r);
+    TC_RUN_IN(&r, single, "fit", "--gaps", "nan", "--stream", "-");
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r, msg, "<stdin>");
+    tc_free(&r);
+    TC_RUN(&r, "sample", "--corners", "30", "--count", "3", single);
+    assert_int_equal(r.status, 2);
+    tc_expect_err(&r, msg, single);
+    tc_free(&r);
     /* export, cut and measure fit one curve: the options are refused, not
      * ignored; a saved fit is one curve too. */
     TC_RUN(&r, "export", "--corners", "30", "-o", tc_path("u.json"), in);

@@ -96,7 +96,9 @@ int cli_data_load(const cli_opts *o, cli_data *dt, cli_progress *prog)
         goto fail;
     }
     size_t need = o->functional && o->closed ? 3 : 2;
-    if (t->rows < need) {
+    /* Cut (--corners, --gaps): the pieces judge a short input, with the
+     * stream's message for a pipe's. */
+    if (t->rows < need && !(need == 2 && cli_cuts(o))) {
         cli_table_error(t, t->rows - 1, CLI_NO_COL, "too few points: %zu (at least %zu needed%s)",
                         t->rows, need, need == 3 ? " for --closed functional data" : "");
         goto fail;
