@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "job.h"
 
 /* The coordinate --coord names: a column name, or a 0-based index. */
 static int coord_index(const cli_opts *o, const cli_data *dt, size_t *coord)
@@ -119,6 +120,11 @@ static int cut_curve(const cli_opts *o, cli_format fmt, cli_out *out, cli_data *
     return rc;
 }
 
+static int cut_job(const cli_opts *o, cli_out *out, cli_data *dt, cli_progress *prog, void *ctx)
+{
+    return cut_curve(o, *(const cli_format *)ctx, out, dt, prog);
+}
+
 int cli_cmd_cut(int argc, char **argv)
 {
     cli_opts o;
@@ -129,21 +135,7 @@ int cli_cmd_cut(int argc, char **argv)
     cli_format fmt = cli_output_format(&o);
     if (fmt == CLI_FMT_AUTO)
         return CLI_INPUT;
-    cli_out *out;
-    cli_out_input_name(o.input);
-    if ((rc = cli_out_open(&out, o.output)) != CLI_OK)
-        return rc;
-    cli_progress *prog = cli_progress_new(&o);
-    cli_data dt;
-    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK) {
-        rc = cut_curve(&o, fmt, out, &dt, prog);
-        cli_data_free(&dt);
-    }
-    cli_progress_free(prog);
-    if (rc == CLI_OK || cli_out_failed(out))
-        return cli_out_commit(out);
-    cli_out_abort(out);
-    return rc;
+    return cli_run_job(&o, cut_job, &fmt);
 }
 
 /* ---- measure ---- */
@@ -206,6 +198,12 @@ static int measure_curve(const cli_opts *o, cli_out *out, cli_data *dt, cli_prog
     return rc;
 }
 
+static int measure_job(const cli_opts *o, cli_out *out, cli_data *dt, cli_progress *prog, void *ctx)
+{
+    (void)ctx;
+    return measure_curve(o, out, dt, prog);
+}
+
 int cli_cmd_measure(int argc, char **argv)
 {
     cli_opts o;
@@ -213,19 +211,5 @@ int cli_cmd_measure(int argc, char **argv)
     int rc = cli_parse(CLI_CMD_MEASURE, argc, argv, &o);
     if (rc != CLI_OK)
         return rc < 0 ? (cli_help_measure(), CLI_OK) : rc;
-    cli_out *out;
-    cli_out_input_name(o.input);
-    if ((rc = cli_out_open(&out, o.output)) != CLI_OK)
-        return rc;
-    cli_progress *prog = cli_progress_new(&o);
-    cli_data dt;
-    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK) {
-        rc = measure_curve(&o, out, &dt, prog);
-        cli_data_free(&dt);
-    }
-    cli_progress_free(prog);
-    if (rc == CLI_OK || cli_out_failed(out))
-        return cli_out_commit(out);
-    cli_out_abort(out);
-    return rc;
+    return cli_run_job(&o, measure_job, NULL);
 }

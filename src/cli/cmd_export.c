@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "export.h"
+#include "job.h"
 #include "pieces.h"
 
 /* The format of o: --export-format, else OUT's extension. */
@@ -113,6 +114,11 @@ static int write_export(const cli_opts *o, int fmt, cli_out *out, cli_data *dt, 
     return rc;
 }
 
+static int export_job(const cli_opts *o, cli_out *out, cli_data *dt, cli_progress *prog, void *ctx)
+{
+    return write_export(o, *(const int *)ctx, out, dt, prog);
+}
+
 int cli_cmd_export(int argc, char **argv)
 {
     cli_opts o;
@@ -123,19 +129,5 @@ int cli_cmd_export(int argc, char **argv)
     int fmt = export_format(&o);
     if (fmt == CLI_EXPORT_AUTO)
         return CLI_INPUT;
-    cli_out *out;
-    cli_out_input_name(o.input);
-    if ((rc = cli_out_open(&out, o.output)) != CLI_OK)
-        return rc;
-    cli_progress *prog = cli_progress_new(&o);
-    cli_data dt;
-    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK) {
-        rc = write_export(&o, fmt, out, &dt, prog);
-        cli_data_free(&dt);
-    }
-    cli_progress_free(prog);
-    if (rc == CLI_OK || cli_out_failed(out))
-        return cli_out_commit(out);
-    cli_out_abort(out);
-    return rc;
+    return cli_run_job(&o, export_job, &fmt);
 }

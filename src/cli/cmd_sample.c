@@ -20,6 +20,7 @@
 #include "commands.h"
 #include "diag.h"
 #include "help.h"
+#include "job.h"
 #include "opts.h"
 #include "out.h"
 #include "pieces.h"
@@ -500,6 +501,27 @@ end:
     return rc;
 }
 
+/* The samples of the loaded data (cli_run_job). */
+static int sample_job(const cli_opts *o, cli_out *out, cli_data *dt, cli_progress *prog, void *ctx)
+{
+    int rc = check_derivs(o, dt);
+    if (rc != CLI_OK)
+        return rc;
+    sampler s = {.o = o,
+                 .dim = dt->dim,
+                 .nd = o->derivs,
+                 .out_file = out,
+                 .fmt = *(const cli_format *)ctx,
+                 .dt = dt,
+                 .threads = cli_threads(o),
+                 .prog = prog,
+                 .piece = -1};
+    /* Before the fit: a --count that cannot fit where it goes. */
+    if (o->mode == CLI_SAMPLE_COUNT && (rc = check_output_room(&s, o->count, "--count")) != CLI_OK)
+        return rc;
+    return sample_curve(&s);
+}
+
 int cli_cmd_sample(int argc, char **argv)
 {
     cli_opts o;
@@ -512,33 +534,5 @@ int cli_cmd_sample(int argc, char **argv)
         return CLI_INPUT;
     if ((rc = check_count_memory(&o)) != CLI_OK)
         return rc;
-    cli_out *out;
-    cli_out_input_name(o.input);
-    if ((rc = cli_out_open(&out, o.output)) != CLI_OK)
-        return rc;
-    cli_progress *prog = cli_progress_new(&o);
-    cli_data dt;
-    if ((rc = cli_data_load(&o, &dt, prog)) == CLI_OK && (rc = check_derivs(&o, &dt)) != CLI_OK) {
-        cli_data_free(&dt);
-    } else if (rc == CLI_OK) {
-        sampler s = {.o = &o,
-                     .dim = dt.dim,
-                     .nd = o.derivs,
-                     .out_file = out,
-                     .fmt = fmt,
-                     .dt = &dt,
-                     .threads = cli_threads(&o),
-                     .prog = prog,
-                     .piece = -1};
-        /* Before the fit: a --count that cannot fit where it goes. */
-        if (o.mode != CLI_SAMPLE_COUNT ||
-            (rc = check_output_room(&s, o.count, "--count")) == CLI_OK)
-            rc = sample_curve(&s);
-        cli_data_free(&dt);
-    }
-    cli_progress_free(prog);
-    if (rc == CLI_OK || cli_out_failed(out))
-        return cli_out_commit(out);
-    cli_out_abort(out);
-    return rc;
+    return cli_run_job(&o, sample_job, &fmt);
 }
