@@ -10,10 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
 #include "engine.h"
 #include "kernel.h"
 #include "options.h"
 #include "report.h"
+#include "threads.h"
 
 /* A prepared problem: the sequence to run and how its rows map to output. */
 typedef struct prep {
@@ -55,6 +57,85 @@ int l1s_points_equal(const double *a, const double *b, size_t d)
     return 1;
 }
 
+/* The front end's checks and steps run over the team in chunks of this
+ * many rows (an engine's thread count; serially below two chunks or with
+ * the serial engine). Each chunk reports its first event, and the first
+ * in row order wins: the serial loop's result, whatever the team. */
+#define PREP_CHUNK 16384
+
+static int prep_team(const prep *p, size_t rows)
+{
+    if (rows < 2 * PREP_CHUNK || p->opt.engine == L1S_ENGINE_SERIAL)
+        return 1;
+    int want = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
+    size_t most = rows / PREP_CHUNK;
+    want = (size_t)want > most ? (int)most : want;
+    return want > 1 ? l1s_threads_available(want) : 1;
+}
+
+/* The first index in [0, count) whose value is not finite, or count. */
+static size_t first_not_finite(const double *v, size_t count, int team)
+{
+    size_t nc = (count + PREP_CHUNK - 1) / PREP_CHUNK;
+    size_t *first = team > 1 ? malloc(nc * sizeof(size_t)) : NULL;
+    if (!first) {
+        for (size_t i = 0; i < count; i++)
+            if (!isfinite(v[i]))
+                return i;
+        return count;
+    }
+    l1s_curve_sync_release();
+#pragma omp parallel for num_threads(team) schedule(static)
+    for (size_t c = 0; c < nc; c++) {
+        l1s_curve_sync_acquire();
+        size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < count ? lo + PREP_CHUNK : count, i = lo;
+        while (i < hi && isfinite(v[i]))
+            i++;
+        first[c] = i < hi ? i : count;
+        l1s_curve_sync_release();
+    }
+    l1s_curve_sync_acquire();
+    size_t k = count;
+    for (size_t c = 0; c < nc && k == count; c++)
+        k = first[c];
+    free(first);
+    return k;
+}
+
+/* Steps du[i-1] from point i-1 to point i for 1 <= i < n over the team;
+ * returns the first i whose point equals the one before (its step is not
+ * computed), or n. 0 when out of memory (nothing computed). */
+static size_t team_steps(size_t n, size_t d, const double *pts, int param, double *du, int team)
+{
+    size_t nc = (n - 1 + PREP_CHUNK - 1) / PREP_CHUNK;
+    size_t *first = malloc(nc * sizeof(size_t));
+    if (!first)
+        return 0;
+    l1s_curve_sync_release();
+#pragma omp parallel for num_threads(team) schedule(static)
+    for (size_t c = 0; c < nc; c++) {
+        l1s_curve_sync_acquire();
+        size_t lo = 1 + c * PREP_CHUNK, hi = lo + PREP_CHUNK < n ? lo + PREP_CHUNK : n, dup = n;
+        for (size_t i = lo; i < hi; i++) {
+            const double *pi = pts + i * d;
+            if (l1s_points_equal(pi, pi - d, d)) {
+                if (dup == n)
+                    dup = i;
+                continue;
+            }
+            du[i - 1] = l1s_param_step(pi - d, pi, d, param);
+        }
+        first[c] = dup;
+        l1s_curve_sync_release();
+    }
+    l1s_curve_sync_acquire();
+    size_t k = n;
+    for (size_t c = 0; c < nc && k == n; c++)
+        k = first[c];
+    free(first);
+    return k;
+}
+
 /* Common checks of sizes and options (copied as l1s_options_read reads them). */
 static l1s_status check_common(size_t n, size_t d, const double *values, const l1s_options *options,
                                l1s_report *r, prep *p)
@@ -73,10 +154,9 @@ static l1s_status check_common(size_t n, size_t d, const double *values, const l
     size_t k1 = (size_t)p->opt.order + 1;
     if (d > SIZE_MAX / n || n * d > SIZE_MAX / k1 / sizeof(double))
         return l1s_fail(r, L1S_ERR_OVERFLOW, 0, 0);
-    for (size_t i = 0; i < n; i++)
-        for (size_t c = 0; c < d; c++)
-            if (!isfinite(values[i * d + c]))
-                return l1s_fail(r, L1S_ERR_NOT_FINITE, i, c);
+    size_t k = first_not_finite(values, n * d, prep_team(p, n));
+    if (k < n * d)
+        return l1s_fail(r, L1S_ERR_NOT_FINITE, k / d, k % d);
     return L1S_OK;
 }
 
@@ -145,7 +225,31 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     size_t m = n;
     const double *pts = points;
     int chordal = u == NULL;
-    if (chordal) {
+    int team = chordal ? prep_team(p, n) : 1;
+    if (team > 1) {
+        /* The steps over the team, then their running sum (in order: the
+         * serial loop's bits); with a duplicate point the serial path below
+         * (the error, or the compaction of drop_duplicates). */
+        if (!(p->owned_du = malloc(n * sizeof(double))))
+            return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
+        size_t dup = team_steps(n, d, points, p->opt.param, p->owned_du, team);
+        if (dup == n) {
+            if (!u_buf && !(u_buf = p->owned_u = malloc(n * sizeof(double))))
+                return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
+            u_buf[0] = 0;
+            for (size_t k = 1; k < n; k++) {
+                u_buf[k] = u_buf[k - 1] + p->owned_du[k - 1];
+                if ((st = check_step(u_buf[k - 1], u_buf[k], k, r)) != L1S_OK)
+                    return st;
+            }
+            u = u_buf;
+            chordal = 2; /* done */
+        } else {
+            free(p->owned_du);
+            p->owned_du = NULL;
+        }
+    }
+    if (chordal == 1) {
         /* Chordal parameters need distinct consecutive points (du = 0). */
         size_t dups = 0;
         for (size_t i = 1; i < n; i++)
@@ -191,7 +295,7 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
         }
         pts = cp ? cp : points;
         u = u_buf;
-    } else {
+    } else if (!chordal) {
         if (u_buf)
             memcpy(u_buf, u, n * sizeof(double));
         /* The caller's parameters: their differences are the steps, taken
@@ -269,10 +373,9 @@ static l1s_status run_engine(const prep *p, l1s_method_fn method, void *ctx, dou
     /* Finite data can still give slopes beyond the double range (huge
      * values over tiny gaps): the window then yields NaN, reported here. */
     size_t cells = s->n * s->d, total = (size_t)order * cells;
-    for (size_t k = 0; k < total; k++)
-        if (!isfinite(deriv[k]))
-            return knot_failure(p, l1s_fail(r, L1S_ERR_NOT_FINITE, (k % cells) / s->d, k % s->d),
-                                r);
+    size_t k = first_not_finite(deriv, total, prep_team(p, s->n));
+    if (k < total)
+        return knot_failure(p, l1s_fail(r, L1S_ERR_NOT_FINITE, (k % cells) / s->d, k % s->d), r);
     return L1S_OK;
 }
 

@@ -7,6 +7,7 @@
  * fit calls. The reference is l1s_engine_serial (order by order over the
  * whole array); nothing here is computed by the engine under test.
  */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -298,6 +299,78 @@ static void test_steps_from_x(void **state)
                 }
 }
 
+/* The front end's checks and chordal steps run over the team above two
+ * chunks of rows (fit.c): the same parameters and bits as the serial
+ * engine's serial front end, and the same first error (row and column) for
+ * a non-finite value, a duplicate point and a lost chord wherever they sit,
+ * with or without drop_duplicates. */
+static void test_front_end_team(void **state)
+{
+    (void)state;
+    eng_rng r = {5};
+    size_t n = 70001, d = 2;
+    double *pts = malloc(n * d * sizeof(double)), *bad = malloc(n * d * sizeof(double));
+    double *u1 = malloc(n * sizeof(double)), *u2 = malloc(n * sizeof(double));
+    double *o1 = malloc(2 * n * d * sizeof(double)), *o2 = malloc(2 * n * d * sizeof(double));
+    assert_true(pts && bad && u1 && u2 && o1 && o2);
+    eng_curve(&r, ENG_WALK, n, d, pts);
+    l1s_options a, b;
+    l1s_options_init(&a);
+    a.order = 2;
+    a.engine = L1S_ENGINE_SERIAL;
+    b = a;
+    b.engine = L1S_ENGINE_BATCH;
+    b.threads = 2;
+    for (int closed = 0; closed <= 1; closed++) {
+        a.closed = b.closed = closed;
+        assert_int_equal(l1s_fit_curve(n, d, pts, NULL, &a, u1, o1, NULL), L1S_OK);
+        assert_int_equal(l1s_fit_curve(n, d, pts, NULL, &b, u2, o2, NULL), L1S_OK);
+        assert_memory_equal(u1, u2, n * sizeof(double));
+        assert_memory_equal(o1, o2, 2 * n * d * sizeof(double));
+    }
+    a.closed = b.closed = 0;
+    static const size_t rows[] = {0, 1, 16383, 16384, 16385, 40000, 70000};
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++)
+        for (int kind = 0; kind < 4; kind++) {
+            size_t i = rows[k];
+            if (kind >= 1 && i == 0)
+                continue;
+            memcpy(bad, pts, n * d * sizeof(double));
+            if (kind == 0) {
+                bad[i * d + 1] = NAN; /* and a duplicate later: the NaN wins */
+                if (i + 2 < n)
+                    memcpy(bad + (n - 1) * d, bad + (n - 2) * d, d * sizeof(double));
+            } else if (kind <= 2) {
+                memcpy(bad + i * d, bad + (i - 1) * d, d * sizeof(double));
+            } else {
+                bad[i * d] = bad[(i - 1) * d] + 1e300; /* a chord of 1e300, then back */
+                bad[i * d + 1] = 1e300;
+            }
+            a.drop_duplicates = b.drop_duplicates = kind == 2;
+            l1s_report ra, rb;
+            l1s_status sa = l1s_fit_curve(n, d, bad, NULL, &a, u1, o1, &ra);
+            l1s_status sb = l1s_fit_curve(n, d, bad, NULL, &b, u2, o2, &rb);
+            assert_int_equal(sa, sb);
+            assert_int_equal(ra.index, rb.index);
+            assert_int_equal(ra.column, rb.column);
+            assert_int_equal(ra.dropped, rb.dropped);
+            if (kind == 0)
+                assert_int_equal(sa, L1S_ERR_NOT_FINITE);
+            if (kind == 1)
+                assert_int_equal(sa, L1S_ERR_DUPLICATE);
+            if (sa == L1S_OK) {
+                assert_memory_equal(u1, u2, (n - ra.dropped) * sizeof(double));
+                assert_memory_equal(o1, o2, 2 * (n - ra.dropped) * d * sizeof(double));
+            }
+        }
+    free(pts);
+    free(bad);
+    free(u1);
+    free(u2);
+    free(o1);
+    free(o2);
+}
+
 /* Every pipeline worker is joined when the call returns. */
 static void test_pipeline_joins(void **state)
 {
@@ -347,6 +420,7 @@ int main(void)
         cmocka_unit_test(test_short_sequences), cmocka_unit_test(test_large),
         cmocka_unit_test(test_fit_api),         cmocka_unit_test(test_pipeline_joins),
         cmocka_unit_test(test_arguments),       cmocka_unit_test(test_steps_from_x),
+        cmocka_unit_test(test_front_end_team),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
