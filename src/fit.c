@@ -25,6 +25,7 @@ typedef struct prep {
     double *owned_pts; /* compacted copy (drop_duplicates), or NULL */
     double *owned_u;   /* chordal parameters when the caller gave no u_out */
     double *owned_du;  /* the sequence's steps (seq.du) */
+    int team;          /* the front end's threads (prep_team), 0 until probed */
     size_t rows;       /* output rows: knots, plus the closing repeat row */
     double period_end;
     size_t *rows_of; /* input row of each knot when rows were dropped */
@@ -58,19 +59,25 @@ int l1s_points_equal(const double *a, const double *b, size_t d)
 }
 
 /* The front end's checks and steps run over the team in chunks of this
- * many rows (an engine's thread count; serially below two chunks or with
- * the serial engine). Each chunk reports its first event, and the first
- * in row order wins: the serial loop's result, whatever the team. */
+ * many rows, for fits of at least PREP_MIN_ROWS rows (below, a team's
+ * start costs more than it saves) and not with the serial engine; the
+ * team is the engine's thread count, probed once a fit. Each chunk reports
+ * its first event, and the first in row order wins: the serial loop's
+ * result, whatever the team. */
 #define PREP_CHUNK 16384
+#define PREP_MIN_ROWS (2 * PREP_CHUNK)
 
-static int prep_team(const prep *p, size_t rows)
+static int prep_team(prep *p, size_t rows)
 {
-    if (rows < 2 * PREP_CHUNK || p->opt.engine == L1S_ENGINE_SERIAL)
-        return 1;
-    int want = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
-    size_t most = rows / PREP_CHUNK;
-    want = (size_t)want > most ? (int)most : want;
-    return want > 1 ? l1s_threads_available(want) : 1;
+    if (p->team == 0) {
+        int want = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
+        size_t most = rows / PREP_CHUNK;
+        want = (size_t)want > most ? (int)most : want;
+        p->team = rows < PREP_MIN_ROWS || p->opt.engine == L1S_ENGINE_SERIAL || want < 2
+                      ? 1
+                      : l1s_threads_available(want);
+    }
+    return p->team;
 }
 
 /* The first index in [0, count) whose value is not finite, or count. */
@@ -373,7 +380,7 @@ static l1s_status run_engine(const prep *p, l1s_method_fn method, void *ctx, dou
     /* Finite data can still give slopes beyond the double range (huge
      * values over tiny gaps): the window then yields NaN, reported here. */
     size_t cells = s->n * s->d, total = (size_t)order * cells;
-    size_t k = first_not_finite(deriv, total, prep_team(p, s->n));
+    size_t k = first_not_finite(deriv, total, p->team > 1 ? p->team : 1); /* probed */
     if (k < total)
         return knot_failure(p, l1s_fail(r, L1S_ERR_NOT_FINITE, (k % cells) / s->d, k % s->d), r);
     return L1S_OK;
