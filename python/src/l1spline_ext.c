@@ -316,6 +316,32 @@ static PyObject *ext_fit_functional(PyObject *self, PyObject *args)
 /* Returns (u, deriv) with deriv of shape (K, rows, d): rows = n minus the
  * dropped duplicates (the library compacts the blocks, so they are copied
  * into an array of the smaller shape then). */
+
+/* Dropped duplicates: the fit's K blocks (and u) hold only `points` rows;
+ * *deriv and *u_out are replaced by arrays of that size (both released on
+ * failure, then -1 with the Python error set). */
+static int pack_kept(PyArrayObject **deriv, PyArrayObject **u_out, int order, size_t points,
+                     size_t d)
+{
+    npy_intp small[3] = {order, (npy_intp)points, (npy_intp)d};
+    PyArrayObject *packed = (PyArrayObject *)PyArray_SimpleNew(3, small, NPY_DOUBLE);
+    PyArrayObject *u_packed =
+        packed ? (PyArrayObject *)PyArray_SimpleNew(1, small + 1, NPY_DOUBLE) : NULL;
+    if (u_packed) {
+        memcpy(PyArray_DATA(packed), PyArray_DATA(*deriv),
+               (size_t)order * points * d * sizeof(double));
+        memcpy(PyArray_DATA(u_packed), PyArray_DATA(*u_out), points * sizeof(double));
+    } else {
+        Py_XDECREF(packed);
+        packed = NULL;
+    }
+    Py_DECREF(*deriv);
+    Py_DECREF(*u_out);
+    *deriv = packed;
+    *u_out = u_packed;
+    return packed ? 0 : -1;
+}
+
 static PyObject *ext_fit_curve(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -348,24 +374,8 @@ static PyObject *ext_fit_curve(PyObject *self, PyObject *args)
         return raise_status(st, where_report(st, &rep));
     }
     if (rep.points < n) {
-        npy_intp small[3] = {o.order, (npy_intp)rep.points, (npy_intp)d};
-        PyArrayObject *packed = (PyArrayObject *)PyArray_SimpleNew(3, small, NPY_DOUBLE);
-        PyArrayObject *u_packed =
-            packed ? (PyArrayObject *)PyArray_SimpleNew(1, small + 1, NPY_DOUBLE) : NULL;
-        if (u_packed) {
-            memcpy(PyArray_DATA(packed), PyArray_DATA(deriv),
-                   (size_t)o.order * rep.points * d * sizeof(double));
-            memcpy(PyArray_DATA(u_packed), PyArray_DATA(u_out), rep.points * sizeof(double));
-        } else {
-            Py_XDECREF(packed);
-            packed = NULL;
-        }
-        Py_DECREF(deriv);
-        Py_DECREF(u_out);
-        if (!packed)
+        if (pack_kept(&deriv, &u_out, o.order, rep.points, d) < 0)
             return NULL;
-        deriv = packed;
-        u_out = u_packed;
     }
     PyObject *res =
         Py_BuildValue("(NNn)", (PyObject *)u_out, (PyObject *)deriv, (Py_ssize_t)rep.dropped);
@@ -1233,24 +1243,8 @@ static PyObject *ext_fit_piece(PyObject *self, PyObject *args)
     }
     if (rep.points < (size_t)cnt) {
         /* Dropped duplicates: the blocks are compacted to rows = rep.points. */
-        npy_intp small[3] = {o.order, (npy_intp)rep.points, (npy_intp)d};
-        PyArrayObject *packed = (PyArrayObject *)PyArray_SimpleNew(3, small, NPY_DOUBLE);
-        PyArrayObject *u_packed =
-            packed ? (PyArrayObject *)PyArray_SimpleNew(1, small + 1, NPY_DOUBLE) : NULL;
-        if (u_packed) {
-            memcpy(PyArray_DATA(packed), PyArray_DATA(deriv),
-                   (size_t)o.order * rep.points * d * sizeof(double));
-            memcpy(PyArray_DATA(u_packed), PyArray_DATA(u_out), rep.points * sizeof(double));
-        } else {
-            Py_XDECREF(packed);
-            packed = NULL;
-        }
-        Py_DECREF(deriv);
-        Py_DECREF(u_out);
-        if (!packed)
+        if (pack_kept(&deriv, &u_out, o.order, rep.points, d) < 0)
             return NULL;
-        deriv = packed;
-        u_out = u_packed;
     }
     return Py_BuildValue("(NN)", (PyObject *)u_out, (PyObject *)deriv);
 }
