@@ -508,6 +508,41 @@ static void test_bad_binary(void **state)
 
 /* --method reaches the library (the same bits as a direct call); the
  * engines, threads and --pin give the same bits. */
+/* A large binary table is checked for non-finite values over the team
+ * (input.c, chunks of 65536 values): the first bad value is named, as the
+ * serial scan names it, wherever it sits (chunk edges, the last value) and
+ * whatever the thread count; NaN is allowed with --gaps. */
+static void test_bad_binary_large(void **state)
+{
+    (void)state;
+    size_t rows = 150000, cols = 3, count = rows * cols;
+    double *v = malloc(count * sizeof(double));
+    assert_non_null(v);
+    static const size_t at[] = {0, 65535, 65536, 131071, 262144, 449999};
+    for (size_t k = 0; k < sizeof at / sizeof at[0]; k++) {
+        for (size_t i = 0; i < count; i++)
+            v[i] = (double)(i / cols) + 0.25 * (double)(i % cols);
+        v[at[k]] = k % 2 ? INFINITY : NAN;
+        if (at[k] + 70000 < count)
+            v[at[k] + 70000] = NAN; /* a later one, in another chunk */
+        const char *in = tc_write_npy("big_bad.npy", "<f8", 1, rows, cols, v);
+        char want[160];
+        snprintf(want, sizeof want,
+                 "l1spline: %s: record %zu, column %zu: not a finite number: %s\n", in,
+                 at[k] / cols, at[k] % cols, k % 2 ? "inf" : "nan");
+        for (int t = 1; t <= 2; t++) {
+            tc_result r;
+            TC_RUN(&r, "fit", "--threads", t == 1 ? "1" : "2", "-o", tc_path("big_bad.out.npy"),
+                   in);
+            assert_int_equal(r.status, 2);
+            assert_string_equal(r.err, want);
+            assert_false(tc_exists(tc_path("big_bad.out.npy")));
+            tc_free(&r);
+        }
+    }
+    free(v);
+}
+
 static void test_methods_engines(void **state)
 {
     (void)state;
@@ -593,7 +628,7 @@ int main(void)
         cmocka_unit_test(test_round_trips),     cmocka_unit_test(test_output_reads_back),
         cmocka_unit_test(test_float32_and_1d),  cmocka_unit_test(test_format_choice),
         cmocka_unit_test(test_progress),        cmocka_unit_test(test_bad_binary),
-        cmocka_unit_test(test_methods_engines),
+        cmocka_unit_test(test_methods_engines), cmocka_unit_test(test_bad_binary_large),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }

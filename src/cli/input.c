@@ -26,17 +26,21 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "csv.h"
+#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
 #include "data.h"
 #include "input.h"
 #include "npy.h"
 #include "raw.h"
+#include "threads.h"
 
 #define BLOCK ((size_t)1 << 20)
 
 struct cli_reader {
     const char *name;
     int fd, own;
+    int threads; /* cli_threads: the team of the whole table's checks */
     cli_format fmt;
     int regular;
     uint64_t size;
@@ -555,6 +559,7 @@ int cli_reader_open(cli_reader **out, const cli_opts *o, const char *path, cli_p
     r->name = cli_is_stdio(path) ? "<stdin>" : path;
     r->pc.name = r->name;
     r->pc.allow_nan = o->gaps != L1S_GAPS_NONE;
+    r->threads = cli_threads(o);
     if (cli_is_stdio(path)) {
         r->fd = STDIN_FILENO;
     } else if ((r->fd = open(path, O_RDONLY)) < 0) {
@@ -741,10 +746,39 @@ static int map_binary_file(cli_reader *r, cli_table *t, size_t rows)
     return 1;
 }
 
+/* first_not_finite over a team, for a whole binary table (the first touch
+ * of a mapped file's pages, its page faults, is most of the work): chunks
+ * of TEAM_CHUNK values, the first bad value of the first chunk that has one
+ * (the serial scan's answer, whatever the team). */
+#define TEAM_CHUNK ((size_t)1 << 16)
+static size_t team_first_not_finite(const double *v, size_t n, int allow_nan, int threads)
+{
+    size_t nc = (n + TEAM_CHUNK - 1) / TEAM_CHUNK;
+    int team = threads > 1 && nc >= 4 ? l1s_threads_available(threads) : 1;
+    size_t *first = team > 1 ? malloc(nc * sizeof(size_t)) : NULL;
+    if (!first)
+        return first_not_finite(v, n, allow_nan);
+    l1s_curve_sync_release();
+#pragma omp parallel for num_threads(team) schedule(static)
+    for (size_t c = 0; c < nc; c++) {
+        l1s_curve_sync_acquire();
+        size_t lo = c * TEAM_CHUNK, len = n - lo < TEAM_CHUNK ? n - lo : TEAM_CHUNK;
+        size_t k = first_not_finite(v + lo, len, allow_nan);
+        first[c] = k < len ? lo + k : n;
+        l1s_curve_sync_release();
+    }
+    l1s_curve_sync_acquire();
+    size_t bad = n;
+    for (size_t c = 0; c < nc && bad == n; c++)
+        bad = first[c];
+    free(first);
+    return bad;
+}
+
 /* The first value of t that is not finite, reported (or held). */
 static int check_finite(cli_reader *r, const cli_table *t)
 {
-    size_t bad = first_not_finite(t->v, t->rows * t->cols, r->pc.allow_nan);
+    size_t bad = team_first_not_finite(t->v, t->rows * t->cols, r->pc.allow_nan, r->threads);
     if (bad == t->rows * t->cols)
         return CLI_OK;
     r->held_row = bad / t->cols;
