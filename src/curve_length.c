@@ -200,10 +200,13 @@ quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int 
         v[k] = sum[k]; // NOLINT(clang-analyzer-core.uninitialized.Assign): count <= L, all set
 }
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__) &&         \
+    !defined(__SANITIZE_THREAD__)
 /* Wider vectors where the CPU has them: every lane is computed alone, in
  * the same order, without contraction (-ffp-contract=off), so each clone
- * gives the same bits. */
+ * gives the same bits. Not under ThreadSanitizer: the clones' ifunc
+ * resolver runs at relocation time, before the TSan runtime is up, and its
+ * instrumentation crashes the process there. */
 #define SPEED_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SPEED_CLONES
