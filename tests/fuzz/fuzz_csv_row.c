@@ -101,7 +101,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char sep = seps[data[0] & 3];
     size_t expect = 1 + (data[0] >> 2) % 8;
     const char *ls = (const char *)data + 1, *le = (const char *)data + size;
-    cli_csv_ctx c = {"row.csv", sep, 1, expect, 1, 0};
+    cli_csv_ctx c = {
+        .name = "row.csv", .sep = sep, .sep_line = 1, .expect = expect, .expect_line = 1};
     double got[8], want[8];
     fuzz_stderr_capture();
     int rc = cli_csv_row(&c, 7, ls, le, got);
