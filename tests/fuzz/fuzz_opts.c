@@ -43,7 +43,11 @@ static void check_rules(int cmd, const cli_opts *o)
     if (o->functional && (o->frame_set || o->drop_duplicates))
         abort();
     if (cmd == CLI_CMD_SAMPLE &&
-        (o->modes != 1 || o->mode == CLI_SAMPLE_NONE || o->derivs > 2 * o->order + 1))
+        (o->modes != 1 || o->mode == CLI_SAMPLE_NONE || o->derivs > 2 * L1S_MAX_ORDER + 1))
+        abort();
+    /* --derivs J <= 2K + 1 at parse time when K is known then; else a saved
+     * fit's header may give K, and sample checks it after reading. */
+    if (cmd == CLI_CMD_SAMPLE && (o->order_set || o->from_fit < 0) && o->derivs > 2 * o->order + 1)
         abort();
     if (cmd == CLI_CMD_SAMPLE && o->mode == CLI_SAMPLE_COUNT && o->count == 0)
         abort();
