@@ -10,11 +10,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
 #include "engine.h"
 #include "kernel.h"
 #include "options.h"
 #include "report.h"
+#include "team.h"
 #include "threads.h"
 
 /* A prepared problem: the sequence to run and how its rows map to output. */
@@ -81,66 +81,57 @@ static int prep_team(prep *p, size_t rows)
 }
 
 /* The first index in [0, count) whose value is not finite, or count. */
+typedef struct finite_scan {
+    const double *v;
+    size_t count;
+} finite_scan;
+
+static size_t finite_chunk(size_t c, void *ctx)
+{
+    const finite_scan *f = ctx;
+    size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < f->count ? lo + PREP_CHUNK : f->count;
+    for (size_t i = lo; i < hi; i++)
+        if (!isfinite(f->v[i]))
+            return i;
+    return f->count;
+}
+
 static size_t first_not_finite(const double *v, size_t count, int team)
 {
-    size_t nc = (count + PREP_CHUNK - 1) / PREP_CHUNK;
-    size_t *first = team > 1 ? malloc(nc * sizeof(size_t)) : NULL;
-    if (!first) {
-        for (size_t i = 0; i < count; i++)
-            if (!isfinite(v[i]))
-                return i;
-        return count;
-    }
-    l1s_curve_sync_release();
-#pragma omp parallel for num_threads(team) schedule(static)
-    for (size_t c = 0; c < nc; c++) {
-        l1s_curve_sync_acquire();
-        size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < count ? lo + PREP_CHUNK : count, i = lo;
-        while (i < hi && isfinite(v[i]))
-            i++;
-        first[c] = i < hi ? i : count;
-        l1s_curve_sync_release();
-    }
-    l1s_curve_sync_acquire();
-    size_t k = count;
-    for (size_t c = 0; c < nc && k == count; c++)
-        k = first[c];
-    free(first);
-    return k;
+    finite_scan f = {v, count};
+    return l1s_team_first((count + PREP_CHUNK - 1) / PREP_CHUNK, team, finite_chunk, &f, count);
 }
 
 /* Steps du[i-1] from point i-1 to point i for 1 <= i < n over the team;
  * returns the first i whose point equals the one before (its step is not
- * computed), or n. 0 when out of memory (nothing computed). */
+ * computed), or n. */
+typedef struct step_scan {
+    size_t n, d;
+    const double *pts;
+    int param;
+    double *du;
+} step_scan;
+
+static size_t step_chunk(size_t c, void *ctx)
+{
+    const step_scan *s = ctx;
+    size_t lo = 1 + c * PREP_CHUNK, hi = lo + PREP_CHUNK < s->n ? lo + PREP_CHUNK : s->n,
+           dup = s->n;
+    for (size_t i = lo; i < hi; i++) {
+        const double *pi = s->pts + i * s->d;
+        if (l1s_points_equal(pi, pi - s->d, s->d)) {
+            dup = dup == s->n ? i : dup;
+            continue;
+        }
+        s->du[i - 1] = l1s_param_step(pi - s->d, pi, s->d, s->param);
+    }
+    return dup;
+}
+
 static size_t team_steps(size_t n, size_t d, const double *pts, int param, double *du, int team)
 {
-    size_t nc = (n - 1 + PREP_CHUNK - 1) / PREP_CHUNK;
-    size_t *first = malloc(nc * sizeof(size_t));
-    if (!first)
-        return 0;
-    l1s_curve_sync_release();
-#pragma omp parallel for num_threads(team) schedule(static)
-    for (size_t c = 0; c < nc; c++) {
-        l1s_curve_sync_acquire();
-        size_t lo = 1 + c * PREP_CHUNK, hi = lo + PREP_CHUNK < n ? lo + PREP_CHUNK : n, dup = n;
-        for (size_t i = lo; i < hi; i++) {
-            const double *pi = pts + i * d;
-            if (l1s_points_equal(pi, pi - d, d)) {
-                if (dup == n)
-                    dup = i;
-                continue;
-            }
-            du[i - 1] = l1s_param_step(pi - d, pi, d, param);
-        }
-        first[c] = dup;
-        l1s_curve_sync_release();
-    }
-    l1s_curve_sync_acquire();
-    size_t k = n;
-    for (size_t c = 0; c < nc && k == n; c++)
-        k = first[c];
-    free(first);
-    return k;
+    step_scan s = {n, d, pts, param, du};
+    return l1s_team_first((n - 1 + PREP_CHUNK - 1) / PREP_CHUNK, team, step_chunk, &s, n);
 }
 
 /* Common checks of sizes and options (copied as l1s_options_read reads them). */

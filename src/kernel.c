@@ -338,10 +338,11 @@ static void axes_interior(const l1s_seq *s, const double *in, double *out, size_
 {
     size_t d = s->d;
     double h[AXES_BATCH + 3], b[AXES_BATCH], dub[AXES_BATCH + 3];
-    for (size_t c = 0; c < d; c++)
-        for (size_t i0 = lo; i0 < hi; i0 += AXES_BATCH) {
-            size_t nw = hi - i0 < AXES_BATCH ? hi - i0 : AXES_BATCH;
-            const double *du = seq_steps(s, i0 - 2, nw + 3, dub); /* steps i0-2.. */
+    for (size_t i0 = lo; i0 < hi; i0 += AXES_BATCH) {
+        size_t nw = hi - i0 < AXES_BATCH ? hi - i0 : AXES_BATCH;
+        /* The batch's steps once, for every coordinate. */
+        const double *du = seq_steps(s, i0 - 2, nw + 3, dub); /* steps i0-2.. */
+        for (size_t c = 0; c < d; c++) {
             if (d == 1) {
                 l1s_slopes_batch(nw + 3, in + i0 - 2, du, h);
             } else {
@@ -358,6 +359,7 @@ static void axes_interior(const l1s_seq *s, const double *in, double *out, size_
                 for (size_t k = 0; k < nw; k++)
                     out[(i0 + k) * d + c] = b[k];
         }
+    }
 }
 
 /* Interior rows [lo, hi) (no wrap) in the local frame, 2 <= d <=

@@ -28,11 +28,11 @@
 
 #include "cli.h"
 #include "csv.h"
-#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
 #include "data.h"
 #include "input.h"
 #include "npy.h"
 #include "raw.h"
+#include "team.h"
 #include "threads.h"
 
 #define BLOCK ((size_t)1 << 20)
@@ -749,30 +749,28 @@ static int map_binary_file(cli_reader *r, cli_table *t, size_t rows)
 /* first_not_finite over a team, for a whole binary table (the first touch
  * of a mapped file's pages, its page faults, is most of the work): chunks
  * of TEAM_CHUNK values, the first bad value of the first chunk that has one
- * (the serial scan's answer, whatever the team). */
+ * (the serial scan's answer, whatever the team: l1s_team_first). */
 #define TEAM_CHUNK ((size_t)1 << 16)
+typedef struct finite_scan {
+    const double *v;
+    size_t n;
+    int allow_nan;
+} finite_scan;
+
+static size_t finite_chunk(size_t c, void *ctx)
+{
+    const finite_scan *f = ctx;
+    size_t lo = c * TEAM_CHUNK, len = f->n - lo < TEAM_CHUNK ? f->n - lo : TEAM_CHUNK;
+    size_t k = first_not_finite(f->v + lo, len, f->allow_nan);
+    return k < len ? lo + k : f->n;
+}
+
 static size_t team_first_not_finite(const double *v, size_t n, int allow_nan, int threads)
 {
     size_t nc = (n + TEAM_CHUNK - 1) / TEAM_CHUNK;
     int team = threads > 1 && nc >= 4 ? l1s_threads_available(threads) : 1;
-    size_t *first = team > 1 ? malloc(nc * sizeof(size_t)) : NULL;
-    if (!first)
-        return first_not_finite(v, n, allow_nan);
-    l1s_curve_sync_release();
-#pragma omp parallel for num_threads(team) schedule(static)
-    for (size_t c = 0; c < nc; c++) {
-        l1s_curve_sync_acquire();
-        size_t lo = c * TEAM_CHUNK, len = n - lo < TEAM_CHUNK ? n - lo : TEAM_CHUNK;
-        size_t k = first_not_finite(v + lo, len, allow_nan);
-        first[c] = k < len ? lo + k : n;
-        l1s_curve_sync_release();
-    }
-    l1s_curve_sync_acquire();
-    size_t bad = n;
-    for (size_t c = 0; c < nc && bad == n; c++)
-        bad = first[c];
-    free(first);
-    return bad;
+    finite_scan f = {v, n, allow_nan};
+    return l1s_team_first(nc, team, finite_chunk, &f, n);
 }
 
 /* The first value of t that is not finite, reported (or held). */

@@ -1,0 +1,33 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
+/* The first event of a chunked scan over a team (team.h). */
+#include "team.h"
+
+#include <stdlib.h>
+
+#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
+
+size_t l1s_team_first(size_t nc, int team, l1s_chunk_fn chunk, void *ctx, size_t none)
+{
+    size_t *first = team > 1 ? malloc(nc * sizeof(size_t)) : NULL;
+    if (!first) {
+        for (size_t c = 0; c < nc; c++) {
+            size_t k = chunk(c, ctx);
+            if (k != none)
+                return k;
+        }
+        return none;
+    }
+    l1s_curve_sync_release();
+#pragma omp parallel for num_threads(team) schedule(static)
+    for (size_t c = 0; c < nc; c++) {
+        l1s_curve_sync_acquire();
+        first[c] = chunk(c, ctx);
+        l1s_curve_sync_release();
+    }
+    l1s_curve_sync_acquire();
+    size_t k = none;
+    for (size_t c = 0; c < nc && k == none; c++)
+        k = first[c];
+    free(first);
+    return k;
+}
