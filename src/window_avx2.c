@@ -17,6 +17,9 @@ static inline wb_vd wb_sqrt(wb_vd v)
     return (wb_vd)_mm256_sqrt_pd((__m256d)v);
 }
 
+/* Lane-wise minimum and maximum of finite or infinite values. */
+#define WB_MIN(a, b) ((wb_vd)_mm256_min_pd((__m256d)(a), (__m256d)(b)))
+#define WB_MAX(a, b) ((wb_vd)_mm256_max_pd((__m256d)(a), (__m256d)(b)))
 #include "window_batch_impl.h"
 
 const int l1s_b3_avx2_built = 1;

@@ -71,6 +71,9 @@ static inline wb_mask mle(wb_mask m, wb_vd a, wb_vd b)
     return _mm512_mask_cmp_pd_mask(m, (__m512d)a, (__m512d)b, _CMP_LE_OQ);
 }
 
+/* Lane-wise minimum and maximum of finite or infinite values. */
+#define WB_MIN(a, b) ((wb_vd)_mm512_min_pd((__m512d)(a), (__m512d)(b)))
+#define WB_MAX(a, b) ((wb_vd)_mm512_max_pd((__m512d)(a), (__m512d)(b)))
 #include "window_batch_impl.h"
 
 const int l1s_b3_avx512_built = 1;

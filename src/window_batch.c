@@ -65,6 +65,8 @@ const char *l1s_simd_name(l1s_simd path)
 
 /* -1 until the first call; then the path. Every thread computes the same
  * value, so a race only repeats the detection. */
+int l1s_window_fast = 1;
+
 static atomic_int selected = -1;
 
 l1s_simd l1s_simd_selected(void)

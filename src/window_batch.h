@@ -41,6 +41,11 @@ void l1s_window_b3_batch_on(l1s_simd path, size_t n, const double *h1, const dou
  * process); returns the path now in use. */
 l1s_simd l1s_simd_set(l1s_simd want);
 
+/* 1 (the default): lanes go through the fast path first (window_fast_impl.h)
+ * and only the vectors it doubts through the general vector solver; 0: all
+ * through the general one (tests compare both). Same bits either way. */
+extern int l1s_window_fast;
+
 /* The selected path; the path `want` resolves to on this CPU; its name. */
 l1s_simd l1s_simd_selected(void);
 l1s_simd l1s_simd_resolve(l1s_simd want);

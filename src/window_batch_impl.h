@@ -111,6 +111,14 @@ static inline vd sel(vm m, vd a, vd b)
 #endif
 #endif
 
+static inline int mask_count(wb_mask m)
+{
+    int c = 0;
+    for (int k = 0; k < WB_LANES; k++)
+        c += mask_lane(m, k);
+    return c;
+}
+
 static inline vd vabs(vd a)
 {
     vm sign = (vm)splat(-0.0);
@@ -461,6 +469,8 @@ static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
     return solve_sides(&a, &b, m, 1);
 }
 
+#include "window_fast_impl.h"
+
 void WB_SLOPES_FUNC(size_t n, const double *z, const double *du, double *h)
 {
     size_t j = 0;
@@ -476,11 +486,22 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
              double *out)
 {
     size_t i = 0;
+    const int fast = l1s_window_fast;
+    const vd zero_v = splat(0.0);
     for (; i + WB_LANES <= n; i += WB_LANES) {
         vd g1 = load(h1 + i), g2 = load(h2 + i), g3 = load(h3 + i), g4 = load(h4 + i);
-        vd r = solve_lanes(g1, g2, g3, g4);
+        wb_mask ok = plain_lanes(g1, g2, g3, g4), doubt = ok;
+        vd r = zero_v;
+        if (fast)
+            r = solve_fast(g1, g2, g3, g4, ok, &doubt);
+        int nd = mask_count(doubt);
+        if (nd > WB_LANES / 4) /* many: the general vector solver */
+            r = solve_lanes(g1, g2, g3, g4);
         memcpy(out + i, &r, sizeof r);
-        wb_mask ok = plain_lanes(g1, g2, g3, g4);
+        if (nd && nd <= WB_LANES / 4) /* few: the scalar solver */
+            for (int k = 0; k < WB_LANES; k++)
+                if (mask_lane(doubt, k))
+                    out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);
         if (mask_any(mandn(ok, eq(splat(0.0), splat(0.0))))) /* some lane not ok */
             for (int k = 0; k < WB_LANES; k++)
                 if (!mask_lane(ok, k))

@@ -62,18 +62,24 @@ static size_t compare_windows(const char *what, size_t n, const double *h)
         ref[i] = l1s_window_b3(h1[i], h2[i], h3[i], h4[i]);
     }
     size_t bad = 0;
-    for (size_t p = 0; p < NPATHS; p++) {
-        l1s_window_b3_batch_on(vector_paths[p], n, h1, h2, h3, h4, got);
-        for (size_t i = 0; i < n; i++)
-            if (bits(got[i]) != bits(ref[i])) {
-                if (bad < 8)
-                    print_message("%s, path %s: h = %.17g %.17g %.17g %.17g: scalar %.17g, "
-                                  "batch %.17g\n",
-                                  what, l1s_simd_name(l1s_simd_resolve(vector_paths[p])), h1[i],
-                                  h2[i], h3[i], h4[i], ref[i], got[i]);
-                bad++;
-            }
-    }
+    /* Each path with its fast path (window_fast_impl.h) and without it:
+     * the general vector solver on every lane. */
+    for (int fast = 1; fast >= 0; fast--)
+        for (size_t p = 0; p < NPATHS; p++) {
+            l1s_window_fast = fast;
+            l1s_window_b3_batch_on(vector_paths[p], n, h1, h2, h3, h4, got);
+            l1s_window_fast = 1;
+            for (size_t i = 0; i < n; i++)
+                if (bits(got[i]) != bits(ref[i])) {
+                    if (bad < 8)
+                        print_message("%s, path %s%s: h = %.17g %.17g %.17g %.17g: scalar %.17g, "
+                                      "batch %.17g\n",
+                                      what, l1s_simd_name(l1s_simd_resolve(vector_paths[p])),
+                                      fast ? "" : " (general)", h1[i], h2[i], h3[i], h4[i], ref[i],
+                                      got[i]);
+                    bad++;
+                }
+        }
     free(h1);
     free(ref);
     free(got);

@@ -1,0 +1,288 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
+/*
+ * The fast path of the batched window solver (included by
+ * window_batch_impl.h, after solve_lanes): the scalar solver's bits on
+ * every lane it can decide, and a doubt mask for the others, which the
+ * caller solves with solve_lanes (exact on every lane). docs/method.md
+ * section 4 has the mathematics; the argument in short:
+ *
+ * - Mirroring. A window with h2 > h3 is negated (every operation of the
+ *   solver is odd, so the negated window's answer is the negated answer
+ *   to the bit, except for a zero answer, which is doubted). Then
+ *   h2 < h3, m = (h2 + h3) / 2 lies between them, and on [h2, h3] side a's
+ *   phi' is >= 0 and side b's <= 0. So F'(h2-) <= 0 <= F'(h3+): the walk
+ *   to the right stops at h3 at the latest, the walk to the left at h2.
+ *   The only breakpoints the walks can visit are side a's from h2 up
+ *   (h2 itself, and for delta_a > 0 one more, for delta_a < 0 three) and
+ *   side b's up to h3: at most eight candidates. A lane with fewer fills
+ *   the free slots with copies of one of its candidates (a copy changes no
+ *   minimum).
+ * - Decisions without division. At a candidate x, F'(x+-) is a constant
+ *   of x's own side (exact) plus the other side's phi'(x): a constant of
+ *   its regime (then the sum's sign is exact), or rational,
+ *   s (5/3 - 2/3 (delta / y)^2) with y = x - y0 rounded as the scalar
+ *   rounds it. The scalar's sign of own + that is the sign of
+ *   G = (own + s 5/3) y^2 - s 2/3 delta^2 whenever |G| exceeds a margin of
+ *   2^-46 (4 y^2 + delta^2) (the scalar's rounding and ours stay far
+ *   below it); inside the margin the lane is doubted.
+ * - Exact ends. Each regime boundary between a rational and a constant
+ *   regime is assigned to the constant side (x == p picks the constant),
+ *   which is the value the scalar takes there (its table's end values
+ *   equal the neighbouring constant); the kinks h2 and h3 have their own
+ *   left and right constants. So equal breakpoints of different sides
+ *   need no special case. Equal breakpoints within a side (0 < |delta|
+ *   below 2^-40 |h|; delta = 0 is the one-kink side (5/3) |b - h|) and m
+ *   not strictly between h2 and h3 are doubted, except h2 == h3 == m,
+ *   whose answer is m.
+ * - The walk is then a masked minimum (right) or maximum (left) over the
+ *   candidates, the stopping rule and the root test the scalar's, at m the
+ *   scalar's own expressions (with its two divisions), and inside the
+ *   piece the scalar's closed forms on the same operands.
+ */
+
+#define WF_MARGIN 0x1p-46
+#define WF_FLOOR 0x1p-1020 /* above every absolute rounding error near underflow */
+
+static inline vd wf_min(vd a, vd b)
+{
+#ifdef WB_MIN
+    return WB_MIN(a, b);
+#else
+    return sel(lt(b, a), b, a);
+#endif
+}
+
+static inline vd wf_max(vd a, vd b)
+{
+#ifdef WB_MAX
+    return WB_MAX(a, b);
+#else
+    return sel(lt(a, b), b, a);
+#endif
+}
+
+/* One side as seen from the other: A (x >= h2): x <= q1 -> c1, x < q2 ->
+ * rational with sign -1, x <= q3 -> c3, else rational +1. B (x <= h3):
+ * x < q1 -> rational -1, x <= q2 -> c1, x < q3 -> rational +1, else c3. */
+typedef struct wf_side {
+    vd q1, q2, q3, c1, c3;
+    vd y0, delta;
+    vd w;   /* 2/3 delta^2 */
+    vd d2m; /* the margin's delta part */
+} wf_side;
+
+/* The walk's state: every lane walks one way; a lane walking left has its
+ * positions and F' values negated (sg = -0.0 there, else +0.0), so that
+ * both ways are "the first z > mz with F' >= 0". best: that z; nc: the
+ * largest z before zend (the kink where the walk stops at the latest: h3,
+ * or h2 walking left) that does not stop (the piece before best starts at
+ * max(mz, nc)). Candidates beyond zend see the other side's regimes
+ * wrongly, and do not matter. */
+typedef struct wf_walk {
+    vm sg;
+    vd mz, zend, best, nc;
+    wb_mask doubt;
+} wf_walk;
+
+/* The other side at x, for G = (own + k1) Y2 - k2: a constant regime has
+ * k1 = its constant, Y2 = 1, k2 = 0 (rat clear); a rational one
+ * k1 = +-5/3, Y2 = y^2, k2 = +-2/3 delta^2 and the margin M. */
+typedef struct wf_val {
+    wb_mask rat;
+    vd k1, k2, Y2, M;
+} wf_val;
+
+/* Side A (x >= h2 matters): x <= q1 -> c1, x < q2 -> rational -1,
+ * x <= q3 -> c3, else rational +1. */
+static inline __attribute__((always_inline)) wf_val wf_val_a(const wf_side *s, vd x)
+{
+    wf_val v;
+    vd Y = x - s->y0, Y2 = Y * Y;
+    wb_mask m1 = le(x, s->q1), m2 = lt(x, s->q2), n3 = lt(s->q3, x);
+    v.k1 = sel(m1, s->c1, sel(m2, splat(-WB_FIVE3), sel(n3, splat(WB_FIVE3), s->c3)));
+    v.rat = mandn(m1, mor(m2, n3));
+    v.k2 = sel(v.rat, sel(m2, -s->w, s->w), splat(0.0));
+    v.Y2 = sel(v.rat, Y2, splat(1.0));
+    v.M = Y2 * (4.0 * WF_MARGIN) + s->d2m;
+    return v;
+}
+
+/* Side B (x <= h3 matters): x < q1 -> rational -1, x <= q2 -> c1,
+ * x < q3 -> rational +1, else c3. */
+static inline __attribute__((always_inline)) wf_val wf_val_b(const wf_side *s, vd x)
+{
+    wf_val v;
+    vd Y = x - s->y0, Y2 = Y * Y;
+    wb_mask n1 = lt(x, s->q1), n2 = le(x, s->q2), n3 = lt(x, s->q3);
+    v.k1 = sel(n1, splat(-WB_FIVE3), sel(n2, s->c1, sel(n3, splat(WB_FIVE3), s->c3)));
+    v.rat = mor(n1, mandn(n2, n3));
+    v.k2 = sel(v.rat, sel(n1, -s->w, s->w), splat(0.0));
+    v.Y2 = sel(v.rat, Y2, splat(1.0));
+    v.M = Y2 * (4.0 * WF_MARGIN) + s->d2m;
+    return v;
+}
+
+/* One candidate x, the other side's value o there, oc its own constant on
+ * the walk's side of x (F'(x+) walking right, F'(x-) walking left). */
+static inline __attribute__((always_inline)) void wf_step(wf_walk *w, vd x, vd oc, wf_val o)
+{
+    vd gc = (oc + o.k1) * o.Y2 - o.k2;
+    w->doubt = mor(w->doubt, mle(o.rat, vabs(gc), o.M));
+    vd z = (vd)((vm)x ^ w->sg);
+    gc = (vd)((vm)gc ^ w->sg);
+    wb_mask stops = mle(lt(w->mz, z), splat(0.0), gc);
+    w->best = wf_min(w->best, sel(stops, z, splat(INFINITY)));
+    w->nc = wf_max(w->nc, sel(mandn(stops, lt(z, w->zend)), z, splat(-INFINITY)));
+}
+
+/* The scalar's phi' at m (not a kink of either side): its regime's
+ * constant, or its rational expression with the division. */
+static inline vd wf_at_m_a(const wf_side *s, vd m)
+{
+    vd t = s->delta / (m - s->y0);
+    vd v = WB_FIVE3 - WB_TWO3 * (t * t);
+    return sel(le(m, s->q1), s->c1, sel(lt(m, s->q2), -v, sel(le(m, s->q3), s->c3, v)));
+}
+
+static inline vd wf_at_m_b(const wf_side *s, vd m)
+{
+    vd t = s->delta / (m - s->y0);
+    vd v = WB_FIVE3 - WB_TWO3 * (t * t);
+    return sel(lt(m, s->q1), -v, sel(le(m, s->q2), s->c1, sel(lt(m, s->q3), v, s->c3)));
+}
+
+static inline void wf_side_common(wf_side *s, vd h, vd delta)
+{
+    s->y0 = h - delta;
+    s->delta = delta;
+    vd d2 = delta * delta;
+    s->w = WB_TWO3 * d2;
+    s->d2m = d2 * WF_MARGIN + WF_FLOOR;
+}
+
+/* The lanes' middle derivatives where *doubt is clear (lanes of `ok`
+ * only; others are left to the caller). */
+static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, vd g4, wb_mask ok,
+                                                           wb_mask *doubt_out)
+{
+    const vd zero = splat(0.0), inf = splat(INFINITY);
+    const vd ch = splat(WB_CH), five3 = splat(WB_FIVE3);
+    wb_mask flip = lt(g3, g2);
+    vm fm = (vm)sel(flip, splat(-0.0), zero);
+    vd h1 = (vd)((vm)g1 ^ fm), h2 = (vd)((vm)g2 ^ fm), h3 = (vd)((vm)g3 ^ fm),
+       h4 = (vd)((vm)g4 ^ fm);
+    vd da = h1 - h2, db = h4 - h3;
+    vd m = 0.5 * h2 + 0.5 * h3;
+    wb_mask nega = lt(da, zero), negb = lt(db, zero);
+    wb_mask zera = eq(da, zero), zerb = eq(db, zero); /* (5/3) |b - h|: one kink */
+    /* Doubted: a side with (nearly) equal breakpoints, m on a kink. */
+    wb_mask doubt = mor(mandn(mor(zera, lt(0x1p-40 * vabs(h2), vabs(da))), ok),
+                        mandn(mor(zerb, lt(0x1p-40 * vabs(h3), vabs(db))), ok));
+    /* m strictly inside (h2, h3) (not so for h2 == h3, nor where the
+     * halves of subnormals round). */
+    doubt = mor(doubt, mandn(mand(lt(h2, m), lt(m, h3)), ok));
+
+    /* Side a from h2 up (its breakpoints as src/window.c computes them). */
+    wf_side A, B;
+    wf_side_common(&A, h2, da);
+    vd a_hi = h2 + WB_BP_HI * da;
+    A.q1 = sel(zera, inf, sel(nega, h2 + L1S_R * da, a_hi));
+    A.q2 = sel(zera, inf, sel(nega, h2 - 0.5 * da, a_hi));
+    A.q3 = sel(zera, inf, sel(nega, h2 - 2.0 * da, a_hi));
+    A.c1 = sel(zera, five3, sel(nega, zero, ch));
+    A.c3 = sel(zera, five3, sel(nega, splat(1.0), ch));
+    /* Side b up to h3. */
+    wf_side_common(&B, h3, db);
+    vd b_hi = h3 + WB_BP_HI * db, b_m2 = h3 - 2.0 * db;
+    vd b_mh = h3 - 0.5 * db, b_r = h3 + L1S_R * db;
+    B.q1 = sel(zerb, -inf, sel(negb, b_hi, b_m2));
+    B.q2 = sel(mor(zerb, negb), h3, b_mh);
+    B.q3 = sel(mor(zerb, negb), h3, b_r);
+    B.c1 = sel(zerb, -five3, sel(negb, -ch, splat(-1.0)));
+    B.c3 = sel(zerb, -five3, sel(negb, -ch, zero));
+
+    /* F' at m: right, left, or m itself. */
+    vd fmv = wf_at_m_a(&A, m) + wf_at_m_b(&B, m);
+    wb_mask go_r = lt(fmv, zero), go_m = eq(fmv, zero);
+
+    /* The candidates with their own constants just left (dn) and right
+     * (up) of them: side a's from h2 up, side b's up to h3. */
+    wb_mask go_l = mandn(go_r, eq(zero, zero));
+    wf_walk w;
+    w.sg = (vm)sel(go_l, splat(-0.0), zero);
+    w.mz = (vd)((vm)m ^ w.sg);
+    w.zend = (vd)((vm)sel(go_r, h3, h2) ^ w.sg);
+    w.best = inf;
+    w.nc = -inf;
+    w.doubt = doubt;
+    vd a_dn = sel(zera, -five3, sel(nega, -ch, zero)), a_up = A.c1;
+    vd b_dn = B.c3, b_up = sel(zerb, five3, sel(negb, zero, ch));
+    /* (A zero side's slots 1-3 and B's 4-6 are at infinity: they never
+     * stop a walk that h2 or h3 does not stop first.) */
+    wf_step(&w, h2, sel(go_r, a_up, a_dn), wf_val_b(&B, h2));
+    wf_step(&w, A.q1, A.c1, wf_val_b(&B, A.q1));
+    wf_step(&w, A.q2, A.c3, wf_val_b(&B, A.q2));
+    wf_step(&w, A.q3, A.c3, wf_val_b(&B, A.q3));
+    wf_step(&w, B.q1, B.c1, wf_val_a(&A, B.q1));
+    vd x5 = sel(zerb, -inf, sel(negb, b_hi, b_mh)), x6 = sel(zerb, -inf, sel(negb, b_hi, b_r));
+    wf_step(&w, x5, B.c1, wf_val_a(&A, x5));
+    wf_step(&w, x6, B.c3, wf_val_a(&A, x6));
+    wf_step(&w, h3, sel(go_r, b_up, b_dn), wf_val_a(&A, h3));
+    doubt = w.doubt;
+    /* A candidate beyond the stop that does not stop: F' not monotone
+     * there through rounding (the piece's start below would be wrong). */
+    doubt = mor(doubt, lt(w.best, w.nc));
+    vd stop = (vd)((vm)w.best ^ w.sg);
+    /* The root test at the stop: F'(stop-) > 0 walking right, F'(stop+) < 0
+     * walking left. The stop is a breakpoint of one side, whose value there
+     * is a constant (both ways, except at a kink, where it is the one this
+     * test needs); the other side's may be rational. */
+    wf_val va = wf_val_a(&A, stop), vb = wf_val_b(&B, stop);
+    vd gs = (va.k1 + vb.k1) * sel(va.rat, va.Y2, vb.Y2) - sel(va.rat, va.k2, vb.k2);
+    doubt = mor(doubt, mor(mand(va.rat, vb.rat), mle(mor(va.rat, vb.rat), vabs(gs),
+                                                     sel(va.rat, va.M, vb.M))));
+    wb_mask root = lt(zero, (vd)((vm)gs ^ w.sg));
+    vd start = (vd)((vm)wf_max(w.mz, w.nc) ^ w.sg); /* the piece's other end */
+    vd lo = sel(go_r, start, stop), hi = sel(go_r, stop, start);
+
+    /* The regimes on that piece: left of the stop (right walk) or right of
+     * it (left walk). */
+    wb_mask qa1 = mor(mle(go_r, stop, A.q1), mlt(go_l, stop, A.q1));
+    wb_mask qa2 = mor(mle(go_r, stop, A.q2), mlt(go_l, stop, A.q2));
+    wb_mask qa3 = mor(mle(go_r, stop, A.q3), mlt(go_l, stop, A.q3));
+    wb_mask qb1 = mor(mle(go_r, stop, B.q1), mlt(go_l, stop, B.q1));
+    wb_mask qb2 = mor(mle(go_r, stop, B.q2), mlt(go_l, stop, B.q2));
+    wb_mask qb3 = mor(mle(go_r, stop, B.q3), mlt(go_l, stop, B.q3));
+    vd one = splat(1.0), mone = splat(-1.0);
+    vd sa = sel(qa1, zero, sel(qa2, mone, sel(qa3, zero, one)));
+    vd ca = sel(qa1, A.c1, A.c3);
+    vd sb = sel(qb1, mone, sel(qb2, zero, sel(qb3, one, zero)));
+    vd cb = sel(qb2, B.c1, B.c3);
+
+    /* piece_root of src/window.c. */
+    wb_mask aconst = eq(sa, zero), bconst = eq(sb, zero);
+    vd c = sel(aconst, ca, cb);
+    vd sr = sel(aconst, sb, sa);
+    vd dr = sel(aconst, db, da);
+    vd y0r = sel(aconst, B.y0, A.y0);
+    vd y = sr * vabs(dr) * wb_sqrt(2.0 / (5.0 + 3.0 * sr * c));
+    vd x_one = y0r + y;
+    vd ada = vabs(da), adb = vabs(db);
+    vd wa = ada / (ada + adb);
+    vd x_opp = wa * B.y0 + (1.0 - wa) * A.y0;
+    vd x_same = 0.5 * lo + 0.5 * hi;
+    vd xr = sel(mor(aconst, bconst), x_one, sel(eq(sa, sb), x_same, x_opp));
+    xr = sel(lt(xr, lo), lo, sel(lt(hi, xr), hi, xr));
+
+    vd res = sel(go_m, m, sel(root, xr, stop));
+    /* A zero answer: its sign is the scalar's only where it is m itself
+     * and the lane was not mirrored. */
+    doubt = mor(doubt, mandn(mandn(flip, go_m), eq(res, zero)));
+    /* h2 == h3 == m: F'(m+) is a sum of two constants >= 0 and F'(m-) of
+     * two <= 0 (the kinks' own constants), so the scalar answers m, for
+     * any sides (no mirroring: h2 > h3 is false). */
+    wb_mask flat = mand(eq(h2, h3), eq(m, h2));
+    res = sel(flat, m, res);
+    *doubt_out = mandn(flat, mand(doubt, ok));
+    return (vd)((vm)res ^ fm);
+}
