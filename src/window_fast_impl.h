@@ -173,6 +173,10 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
        h4 = (vd)((vm)g4 ^ fm);
     vd da = h1 - h2, db = h4 - h3;
     vd m = 0.5 * h2 + 0.5 * h3;
+    /* The weight of the root between two rational regimes of opposite
+     * signs (piece_root), first: a division off the critical path. */
+    vd ada = vabs(da), adb = vabs(db);
+    vd wa = ada / (ada + adb);
     wb_mask nega = lt(da, zero), negb = lt(db, zero);
     wb_mask zera = eq(da, zero), zerb = eq(db, zero); /* (5/3) |b - h|: one kink */
     /* Doubted: a side with (nearly) equal breakpoints, m on a kink. */
@@ -265,10 +269,19 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
     vd sr = sel(aconst, sb, sa);
     vd dr = sel(aconst, db, da);
     vd y0r = sel(aconst, B.y0, A.y0);
-    vd y = sr * vabs(dr) * wb_sqrt(2.0 / (5.0 + 3.0 * sr * c));
+    /* sqrt(2 / (5 + 3 s c)) for the seven values s c can take: the
+     * scalar's expression, folded by the compiler (correctly rounded, so
+     * the same bits), picked by comparisons instead of a division and a
+     * square root at the end of the dependency chain. 5 + 3 s c = 0 (a
+     * rational +1 regime against the constant -5/3) has no root. */
+    vd sc = sr * c;
+    vd q = sel(eq(sc, splat(1.0)), splat(sqrt(2.0 / (5.0 + 3.0 * 1.0))), splat(sqrt(2.0 / 5.0)));
+    q = sel(eq(sc, splat(-1.0)), splat(sqrt(2.0 / (5.0 + 3.0 * -1.0))), q);
+    q = sel(eq(sc, ch), splat(sqrt(2.0 / (5.0 + 3.0 * WB_CH))), q);
+    q = sel(eq(sc, -ch), splat(sqrt(2.0 / (5.0 + 3.0 * -WB_CH))), q);
+    q = sel(eq(sc, five3), splat(sqrt(2.0 / (5.0 + 3.0 * WB_FIVE3))), q);
+    vd y = sr * vabs(dr) * q;
     vd x_one = y0r + y;
-    vd ada = vabs(da), adb = vabs(db);
-    vd wa = ada / (ada + adb);
     vd x_opp = wa * B.y0 + (1.0 - wa) * A.y0;
     vd x_same = 0.5 * lo + 0.5 * hi;
     vd xr = sel(mor(aconst, bconst), x_one, sel(eq(sa, sb), x_same, x_opp));
