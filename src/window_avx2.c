@@ -20,6 +20,8 @@ static inline wb_vd wb_sqrt(wb_vd v)
 /* Lane-wise minimum and maximum of finite or infinite values. */
 #define WB_MIN(a, b) ((wb_vd)_mm256_min_pd((__m256d)(a), (__m256d)(b)))
 #define WB_MAX(a, b) ((wb_vd)_mm256_max_pd((__m256d)(a), (__m256d)(b)))
+/* Fused a b + c (the fast path's sign tests only). */
+#define WB_FMA(a, b, c) ((wb_vd)_mm256_fmadd_pd((__m256d)(a), (__m256d)(b), (__m256d)(c)))
 #include "window_batch_impl.h"
 
 const int l1s_b3_avx2_built = 1;

@@ -74,6 +74,11 @@ static inline wb_mask mle(wb_mask m, wb_vd a, wb_vd b)
 /* Lane-wise minimum and maximum of finite or infinite values. */
 #define WB_MIN(a, b) ((wb_vd)_mm512_min_pd((__m512d)(a), (__m512d)(b)))
 #define WB_MAX(a, b) ((wb_vd)_mm512_max_pd((__m512d)(a), (__m512d)(b)))
+/* Fused a b + c (the fast path's sign tests only). */
+#define WB_FMA(a, b, c) ((wb_vd)_mm512_fmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
+/* k ? a b - c : a, fused. */
+#define WB_MASK_FMS(a, k, b, c) \
+    ((wb_vd)_mm512_mask_fmsub_pd((__m512d)(a), (k), (__m512d)(b), (__m512d)(c)))
 #include "window_batch_impl.h"
 
 const int l1s_b3_avx512_built = 1;

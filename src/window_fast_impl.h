@@ -43,6 +43,26 @@
 #define WF_MARGIN 0x1p-46
 #define WF_FLOOR 0x1p-1020 /* above every absolute rounding error near underflow */
 
+/* a b + c (fused where the path has it: only signs within the margin
+ * depend on it, and those lanes are doubted); k ? a b - c : a. */
+static inline vd wf_fma(vd a, vd b, vd c)
+{
+#ifdef WB_FMA
+    return WB_FMA(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+
+static inline vd wf_mask_fms(vd a, wb_mask k, vd b, vd c)
+{
+#ifdef WB_MASK_FMS
+    return WB_MASK_FMS(a, k, b, c);
+#else
+    return sel(k, a * b - c, a);
+#endif
+}
+
 static inline vd wf_min(vd a, vd b)
 {
 #ifdef WB_MIN
@@ -85,7 +105,7 @@ typedef struct wf_walk {
 } wf_walk;
 
 /* The other side at x, for G = (own + k1) Y2 - k2: a constant regime has
- * k1 = its constant, Y2 = 1, k2 = 0 (rat clear); a rational one
+ * k1 = its constant, and G = own + k1 (rat clear); a rational one
  * k1 = +-5/3, Y2 = y^2, k2 = +-2/3 delta^2 and the margin M. */
 typedef struct wf_val {
     wb_mask rat;
@@ -101,9 +121,9 @@ static inline __attribute__((always_inline)) wf_val wf_val_a(const wf_side *s, v
     wb_mask m1 = le(x, s->q1), m2 = lt(x, s->q2), n3 = lt(s->q3, x);
     v.k1 = sel(m1, s->c1, sel(m2, splat(-WB_FIVE3), sel(n3, splat(WB_FIVE3), s->c3)));
     v.rat = mandn(m1, mor(m2, n3));
-    v.k2 = sel(v.rat, sel(m2, -s->w, s->w), splat(0.0));
-    v.Y2 = sel(v.rat, Y2, splat(1.0));
-    v.M = Y2 * (4.0 * WF_MARGIN) + s->d2m;
+    v.k2 = sel(m2, -s->w, s->w);
+    v.Y2 = Y2;
+    v.M = wf_fma(Y2, splat(4.0 * WF_MARGIN), s->d2m);
     return v;
 }
 
@@ -116,9 +136,9 @@ static inline __attribute__((always_inline)) wf_val wf_val_b(const wf_side *s, v
     wb_mask n1 = lt(x, s->q1), n2 = le(x, s->q2), n3 = lt(x, s->q3);
     v.k1 = sel(n1, splat(-WB_FIVE3), sel(n2, s->c1, sel(n3, splat(WB_FIVE3), s->c3)));
     v.rat = mor(n1, mandn(n2, n3));
-    v.k2 = sel(v.rat, sel(n1, -s->w, s->w), splat(0.0));
-    v.Y2 = sel(v.rat, Y2, splat(1.0));
-    v.M = Y2 * (4.0 * WF_MARGIN) + s->d2m;
+    v.k2 = sel(n1, -s->w, s->w);
+    v.Y2 = Y2;
+    v.M = wf_fma(Y2, splat(4.0 * WF_MARGIN), s->d2m);
     return v;
 }
 
@@ -126,7 +146,7 @@ static inline __attribute__((always_inline)) wf_val wf_val_b(const wf_side *s, v
  * the walk's side of x (F'(x+) walking right, F'(x-) walking left). */
 static inline __attribute__((always_inline)) void wf_step(wf_walk *w, vd x, vd oc, wf_val o)
 {
-    vd gc = (oc + o.k1) * o.Y2 - o.k2;
+    vd gc = wf_mask_fms(oc + o.k1, o.rat, o.Y2, o.k2);
     w->doubt = mor(w->doubt, mle(o.rat, vabs(gc), o.M));
     vd z = (vd)((vm)x ^ w->sg);
     gc = (vd)((vm)gc ^ w->sg);
@@ -242,9 +262,9 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
      * is a constant (both ways, except at a kink, where it is the one this
      * test needs); the other side's may be rational. */
     wf_val va = wf_val_a(&A, stop), vb = wf_val_b(&B, stop);
-    vd gs = (va.k1 + vb.k1) * sel(va.rat, va.Y2, vb.Y2) - sel(va.rat, va.k2, vb.k2);
-    doubt = mor(doubt, mor(mand(va.rat, vb.rat), mle(mor(va.rat, vb.rat), vabs(gs),
-                                                     sel(va.rat, va.M, vb.M))));
+    wb_mask srat = mor(va.rat, vb.rat);
+    vd gs = wf_mask_fms(va.k1 + vb.k1, srat, sel(va.rat, va.Y2, vb.Y2), sel(va.rat, va.k2, vb.k2));
+    doubt = mor(doubt, mor(mand(va.rat, vb.rat), mle(srat, vabs(gs), sel(va.rat, va.M, vb.M))));
     wb_mask root = lt(zero, (vd)((vm)gs ^ w.sg));
     vd start = (vd)((vm)wf_max(w.mz, w.nc) ^ w.sg); /* the piece's other end */
     vd lo = sel(go_r, start, stop), hi = sel(go_r, stop, start);
