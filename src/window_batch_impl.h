@@ -113,10 +113,14 @@ static inline vd sel(vm m, vd a, vd b)
 
 static inline int mask_count(wb_mask m)
 {
+#ifdef WB_NATIVE_MASKS
+    return __builtin_popcount((unsigned)m);
+#else
     int c = 0;
     for (int k = 0; k < WB_LANES; k++)
         c += mask_lane(m, k);
     return c;
+#endif
 }
 
 static inline vd vabs(vd a)
