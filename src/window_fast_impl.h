@@ -91,16 +91,10 @@ typedef struct wf_side {
     vd d2m; /* the margin's delta part */
 } wf_side;
 
-/* The walk's state: every lane walks one way; a lane walking left has its
- * positions and F' values negated (sg = -0.0 there, else +0.0), so that
- * both ways are "the first z > mz with F' >= 0". best: that z; nc: the
- * largest z before zend (the kink where the walk stops at the latest: h3,
- * or h2 walking left) that does not stop (the piece before best starts at
- * max(mz, nc)). Candidates beyond zend see the other side's regimes
- * wrongly, and do not matter. */
+/* The walk (every lane walks right, see solve_fast): best is the first
+ * candidate x > mz with F'(x+) >= 0. */
 typedef struct wf_walk {
-    vm sg;
-    vd mz, zend, best, nc;
+    vd mz, best;
     wb_mask doubt;
 } wf_walk;
 
@@ -142,17 +136,14 @@ static inline __attribute__((always_inline)) wf_val wf_val_b(const wf_side *s, v
     return v;
 }
 
-/* One candidate x, the other side's value o there, oc its own constant on
- * the walk's side of x (F'(x+) walking right, F'(x-) walking left). */
+/* One candidate x, the other side's value o there, oc its own constant
+ * just right of x. */
 static inline __attribute__((always_inline)) void wf_step(wf_walk *w, vd x, vd oc, wf_val o)
 {
     vd gc = wf_mask_fms(oc + o.k1, o.rat, o.Y2, o.k2);
     w->doubt = mor(w->doubt, mle(o.rat, vabs(gc), o.M));
-    vd z = (vd)((vm)x ^ w->sg);
-    gc = (vd)((vm)gc ^ w->sg);
-    wb_mask stops = mle(lt(w->mz, z), splat(0.0), gc);
-    w->best = wf_min(w->best, sel(stops, z, splat(INFINITY)));
-    w->nc = wf_max(w->nc, sel(mandn(stops, lt(z, w->zend)), z, splat(-INFINITY)));
+    wb_mask stops = mle(lt(w->mz, x), splat(0.0), gc);
+    w->best = wf_min(w->best, sel(stops, x, splat(INFINITY)));
 }
 
 /* The scalar's phi' at m (not a kink of either side): its regime's
@@ -229,66 +220,89 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
     vd fmv = wf_at_m_a(&A, m) + wf_at_m_b(&B, m);
     wb_mask go_r = lt(fmv, zero), go_m = eq(fmv, zero);
 
-    /* The candidates with their own constants just left (dn) and right
-     * (up) of them: side a's from h2 up, side b's up to h3. */
+    /* Every lane walks right: a lane walking left (sg = -0.0) is solved as
+     * the window (-h4, -h3, -h2, -h1), whose side a (P) is side b negated
+     * and side b (Q) side a negated (each breakpoint the negated one, to
+     * the bit; the regimes' order and their inclusive ends carry over), and
+     * its answer negated back. */
     wb_mask go_l = mandn(go_r, eq(zero, zero));
+    vm sg = (vm)sel(go_l, splat(-0.0), zero);
+#define WF_PICK(l, r) ((vd)((vm)sel(go_l, (l), (r)) ^ sg))
+    wf_side P, Q;
+    P.q1 = WF_PICK(B.q3, A.q1);
+    P.q2 = WF_PICK(B.q2, A.q2);
+    P.q3 = WF_PICK(B.q1, A.q3);
+    P.c1 = WF_PICK(B.c3, A.c1);
+    P.c3 = WF_PICK(B.c1, A.c3);
+    P.y0 = WF_PICK(B.y0, A.y0);
+    P.delta = WF_PICK(B.delta, A.delta);
+    P.w = sel(go_l, B.w, A.w);
+    P.d2m = sel(go_l, B.d2m, A.d2m);
+    Q.q1 = WF_PICK(A.q3, B.q1);
+    Q.q2 = WF_PICK(A.q2, B.q2);
+    Q.q3 = WF_PICK(A.q1, B.q3);
+    Q.c1 = WF_PICK(A.c3, B.c1);
+    Q.c3 = WF_PICK(A.c1, B.c3);
+    Q.y0 = WF_PICK(A.y0, B.y0);
+    Q.delta = WF_PICK(A.delta, B.delta);
+    Q.w = sel(go_l, A.w, B.w);
+    Q.d2m = sel(go_l, A.d2m, B.d2m);
+    /* Q's kink (the right walk's last stop) and the constant just right of
+     * it: h3 and b's, or -h2 and minus a's just left of h2. */
+    vd a_dn = sel(zera, -five3, sel(nega, -ch, zero));
+    vd b_up = sel(zerb, five3, sel(negb, zero, ch));
+    vd qk = WF_PICK(h2, h3), qk_up = WF_PICK(a_dn, b_up);
+    vd mz = (vd)((vm)m ^ sg);
+#undef WF_PICK
+
+    /* The candidates beyond m: P's breakpoints from its kink up (its kink
+     * is below m), Q's up to its kink, each with its own constant just
+     * right of it. A lane with fewer has copies (a copy of Q's kink with
+     * another constant may stop there too, never elsewhere); a zero side's
+     * are at infinity. */
     wf_walk w;
-    w.sg = (vm)sel(go_l, splat(-0.0), zero);
-    w.mz = (vd)((vm)m ^ w.sg);
-    w.zend = (vd)((vm)sel(go_r, h3, h2) ^ w.sg);
+    w.mz = mz;
     w.best = inf;
-    w.nc = -inf;
     w.doubt = doubt;
-    vd a_dn = sel(zera, -five3, sel(nega, -ch, zero)), a_up = A.c1;
-    vd b_dn = B.c3, b_up = sel(zerb, five3, sel(negb, zero, ch));
-    /* (A zero side's slots 1-3 and B's 4-6 are at infinity: they never
-     * stop a walk that h2 or h3 does not stop first.) */
-    wf_step(&w, h2, sel(go_r, a_up, a_dn), wf_val_b(&B, h2));
-    wf_step(&w, A.q1, A.c1, wf_val_b(&B, A.q1));
-    wf_step(&w, A.q2, A.c3, wf_val_b(&B, A.q2));
-    wf_step(&w, A.q3, A.c3, wf_val_b(&B, A.q3));
-    wf_step(&w, B.q1, B.c1, wf_val_a(&A, B.q1));
-    vd x5 = sel(zerb, -inf, sel(negb, b_hi, b_mh)), x6 = sel(zerb, -inf, sel(negb, b_hi, b_r));
-    wf_step(&w, x5, B.c1, wf_val_a(&A, x5));
-    wf_step(&w, x6, B.c3, wf_val_a(&A, x6));
-    wf_step(&w, h3, sel(go_r, b_up, b_dn), wf_val_a(&A, h3));
+    wf_step(&w, P.q1, P.c1, wf_val_b(&Q, P.q1));
+    wf_step(&w, P.q2, P.c3, wf_val_b(&Q, P.q2));
+    wf_step(&w, P.q3, P.c3, wf_val_b(&Q, P.q3));
+    wf_step(&w, Q.q1, Q.c1, wf_val_a(&P, Q.q1));
+    wf_step(&w, Q.q2, Q.c1, wf_val_a(&P, Q.q2));
+    wf_step(&w, Q.q3, Q.c3, wf_val_a(&P, Q.q3));
+    wf_step(&w, qk, qk_up, wf_val_a(&P, qk));
     doubt = w.doubt;
-    /* A candidate beyond the stop that does not stop: F' not monotone
-     * there through rounding (the piece's start below would be wrong). */
-    doubt = mor(doubt, lt(w.best, w.nc));
-    vd stop = (vd)((vm)w.best ^ w.sg);
-    /* The root test at the stop: F'(stop-) > 0 walking right, F'(stop+) < 0
-     * walking left. The stop is a breakpoint of one side, whose value there
-     * is a constant (both ways, except at a kink, where it is the one this
-     * test needs); the other side's may be rational. */
-    wf_val va = wf_val_a(&A, stop), vb = wf_val_b(&B, stop);
+    vd stop = w.best;
+    /* The root test at the stop, F'(stop-) > 0. The stop is a breakpoint
+     * of one side, whose value there is a constant (just left of it too:
+     * at Q's kink the generic value is the one left of it); the other
+     * side's may be rational. */
+    wf_val va = wf_val_a(&P, stop), vb = wf_val_b(&Q, stop);
     wb_mask srat = mor(va.rat, vb.rat);
     vd gs = wf_mask_fms(va.k1 + vb.k1, srat, sel(va.rat, va.Y2, vb.Y2), sel(va.rat, va.k2, vb.k2));
     doubt = mor(doubt, mor(mand(va.rat, vb.rat), mle(srat, vabs(gs), sel(va.rat, va.M, vb.M))));
-    wb_mask root = lt(zero, (vd)((vm)gs ^ w.sg));
-    vd start = (vd)((vm)wf_max(w.mz, w.nc) ^ w.sg); /* the piece's other end */
-    vd lo = sel(go_r, start, stop), hi = sel(go_r, stop, start);
+    wb_mask root = lt(zero, gs);
+    /* The piece before the stop starts at the last breakpoint before it
+     * (each side's are in order) or at m. */
+    vd pp = sel(lt(P.q3, stop), P.q3, sel(lt(P.q2, stop), P.q2, sel(lt(P.q1, stop), P.q1, -inf)));
+    vd pq = sel(lt(Q.q3, stop), Q.q3, sel(lt(Q.q2, stop), Q.q2, sel(lt(Q.q1, stop), Q.q1, -inf)));
+    vd lo = wf_max(mz, wf_max(pp, pq)), hi = stop;
 
-    /* The regimes on that piece: left of the stop (right walk) or right of
-     * it (left walk). */
-    wb_mask qa1 = mor(mle(go_r, stop, A.q1), mlt(go_l, stop, A.q1));
-    wb_mask qa2 = mor(mle(go_r, stop, A.q2), mlt(go_l, stop, A.q2));
-    wb_mask qa3 = mor(mle(go_r, stop, A.q3), mlt(go_l, stop, A.q3));
-    wb_mask qb1 = mor(mle(go_r, stop, B.q1), mlt(go_l, stop, B.q1));
-    wb_mask qb2 = mor(mle(go_r, stop, B.q2), mlt(go_l, stop, B.q2));
-    wb_mask qb3 = mor(mle(go_r, stop, B.q3), mlt(go_l, stop, B.q3));
+    /* The regimes on that piece, left of the stop. */
+    wb_mask qa1 = le(stop, P.q1), qa2 = le(stop, P.q2), qa3 = le(stop, P.q3);
+    wb_mask qb1 = le(stop, Q.q1), qb2 = le(stop, Q.q2), qb3 = le(stop, Q.q3);
     vd one = splat(1.0), mone = splat(-1.0);
     vd sa = sel(qa1, zero, sel(qa2, mone, sel(qa3, zero, one)));
-    vd ca = sel(qa1, A.c1, A.c3);
+    vd ca = sel(qa1, P.c1, P.c3);
     vd sb = sel(qb1, mone, sel(qb2, zero, sel(qb3, one, zero)));
-    vd cb = sel(qb2, B.c1, B.c3);
+    vd cb = sel(qb2, Q.c1, Q.c3);
 
     /* piece_root of src/window.c. */
     wb_mask aconst = eq(sa, zero), bconst = eq(sb, zero);
     vd c = sel(aconst, ca, cb);
     vd sr = sel(aconst, sb, sa);
-    vd dr = sel(aconst, db, da);
-    vd y0r = sel(aconst, B.y0, A.y0);
+    vd dr = sel(aconst, Q.delta, P.delta);
+    vd y0r = sel(aconst, Q.y0, P.y0);
     /* sqrt(2 / (5 + 3 s c)) for the seven values s c can take: the
      * scalar's expression, folded by the compiler (correctly rounded, so
      * the same bits), picked by comparisons instead of a division and a
@@ -302,12 +316,14 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
     q = sel(eq(sc, five3), splat(sqrt(2.0 / (5.0 + 3.0 * WB_FIVE3))), q);
     vd y = sr * vabs(dr) * q;
     vd x_one = y0r + y;
-    vd x_opp = wa * B.y0 + (1.0 - wa) * A.y0;
+    /* (not symmetric in the sides: in the original orientation) */
+    vd x_opp = (vd)((vm)(wa * B.y0 + (1.0 - wa) * A.y0) ^ sg);
     vd x_same = 0.5 * lo + 0.5 * hi;
     vd xr = sel(mor(aconst, bconst), x_one, sel(eq(sa, sb), x_same, x_opp));
     xr = sel(lt(xr, lo), lo, sel(lt(hi, xr), hi, xr));
 
-    vd res = sel(go_m, m, sel(root, xr, stop));
+    vd res = (vd)((vm)sel(root, xr, stop) ^ sg);
+    res = sel(go_m, m, res);
     /* A zero answer: its sign is the scalar's only where it is m itself
      * and the lane was not mirrored. */
     doubt = mor(doubt, mandn(mandn(flip, go_m), eq(res, zero)));
