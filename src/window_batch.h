@@ -41,9 +41,11 @@ void l1s_window_b3_batch_on(l1s_simd path, size_t n, const double *h1, const dou
  * process); returns the path now in use. */
 l1s_simd l1s_simd_set(l1s_simd want);
 
-/* 1 (the default): lanes go through the fast path first (window_fast_impl.h)
- * and only the vectors it doubts through the general vector solver; 0: all
- * through the general one (tests compare both). Same bits either way. */
+/* 1 (the default): lanes go through the fast path first (window_fast_impl.h),
+ * the lanes it doubts through the scalar solver (a few in a vector) or the
+ * vector through the general vector solver (more); 2: the fast path, every
+ * doubted lane through the scalar solver; 0: every lane through the general
+ * vector solver. Tests compare all three; same bits every way. */
 extern int l1s_window_fast;
 
 /* The selected path; the path `want` resolves to on this CPU; its name. */

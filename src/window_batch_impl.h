@@ -491,6 +491,10 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
 {
     size_t i = 0;
     const int fast = l1s_window_fast;
+    /* Doubted lanes of a vector up to `few` go to the scalar solver one by
+     * one, more to the general vector solver (2: always one by one, so that
+     * tests see every lane the fast path decides). */
+    const int few = fast == 2 ? WB_LANES : WB_LANES / 4;
     const vd zero_v = splat(0.0);
     for (; i + WB_LANES <= n; i += WB_LANES) {
         vd g1 = load(h1 + i), g2 = load(h2 + i), g3 = load(h3 + i), g4 = load(h4 + i);
@@ -499,10 +503,10 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
         if (fast)
             r = solve_fast(g1, g2, g3, g4, ok, &doubt);
         int nd = mask_count(doubt);
-        if (nd > WB_LANES / 4) /* many: the general vector solver */
+        if (nd > few) /* many: the general vector solver */
             r = solve_lanes(g1, g2, g3, g4);
         memcpy(out + i, &r, sizeof r);
-        if (nd && nd <= WB_LANES / 4) /* few: the scalar solver */
+        if (nd && nd <= few) /* few: the scalar solver */
             for (int k = 0; k < WB_LANES; k++)
                 if (mask_lane(doubt, k))
                     out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);

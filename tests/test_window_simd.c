@@ -62,9 +62,11 @@ static size_t compare_windows(const char *what, size_t n, const double *h)
         ref[i] = l1s_window_b3(h1[i], h2[i], h3[i], h4[i]);
     }
     size_t bad = 0;
-    /* Each path with its fast path (window_fast_impl.h) and without it:
-     * the general vector solver on every lane. */
-    for (int fast = 1; fast >= 0; fast--)
+    /* Each path with its fast path (window_fast_impl.h) as the library
+     * runs it, with every lane the fast path decides kept (doubted lanes
+     * one by one to the scalar solver), and without it (the general vector
+     * solver on every lane). */
+    for (int fast = 2; fast >= 0; fast--)
         for (size_t p = 0; p < NPATHS; p++) {
             l1s_window_fast = fast;
             l1s_window_b3_batch_on(vector_paths[p], n, h1, h2, h3, h4, got);
@@ -75,7 +77,7 @@ static size_t compare_windows(const char *what, size_t n, const double *h)
                         print_message("%s, path %s%s: h = %.17g %.17g %.17g %.17g: scalar %.17g, "
                                       "batch %.17g\n",
                                       what, l1s_simd_name(l1s_simd_resolve(vector_paths[p])),
-                                      fast ? "" : " (general)", h1[i], h2[i], h3[i], h4[i], ref[i],
+                                      fast == 2 ? " (fast only)" : fast ? "" : " (general)", h1[i], h2[i], h3[i], h4[i], ref[i],
                                       got[i]);
                     bad++;
                 }
@@ -94,12 +96,15 @@ enum {
     MIX_NEARLINEAR,
     MIX_SCALES,
     MIX_ROOTS,
+    MIX_EDGES, /* the fast path's own boundaries (window_fast_impl.h): a delta
+                  near 2^-40 |h|, h3 a few ulps from h2, a breakpoint of one
+                  side on the other's kink, scales near 2^+-500, mirrored */
     MIX_MIXED, /* each window from one of the above: lanes with and without
                   equal breakpoints share a vector (the solver's two paths) */
     MIX_COUNT
 };
-static const char *const mix_name[MIX_COUNT] = {"gauss",       "walk",   "integer", "steps",
-                                                "near-linear", "scales", "roots",   "mixed"};
+static const char *const mix_name[MIX_COUNT] = {"gauss",  "walk",  "integer", "steps", "near-linear",
+                                                "scales", "roots", "edges",   "mixed"};
 
 static double rsign(oracle_rng *g)
 {
@@ -125,6 +130,56 @@ static void root_window(oracle_rng *g, double *h)
     h[2] = root - cfac[k] * db;
     h[3] = h[2] + db;
     if (oracle_rng_next(g) & 1) { /* the mirror image: side a's breakpoint on b's root */
+        double t0 = h[0], t1 = h[1];
+        h[0] = h[3];
+        h[1] = h[2];
+        h[2] = t1;
+        h[3] = t0;
+    }
+}
+
+/* Near the fast path's decisions: the within-side threshold
+ * |delta| = 2^-40 |h|, m between h2 and h3 a few ulps apart, a breakpoint
+ * h + c delta of one side on the other side's kink, the rescaling limits,
+ * then a random mirror (negation) and reversal. */
+static void edge_window(oracle_rng *g, double *h)
+{
+    static const double cfac[5] = {-2.0, -0.5, -0.36754446796632413360, 0.0, 1.3874258867227931107};
+    double h2 = oracle_rng_gauss(g), h3 = oracle_rng_gauss(g);
+    double da = oracle_rng_gauss(g), db = oracle_rng_gauss(g);
+    switch (oracle_rng_int(g, 0, 4)) {
+    case 0: /* delta at the threshold, a few ulps either side */
+        da = ldexp(fabs(h2), -40) * (1.0 + ldexp((double)oracle_rng_int(g, -4, 4), -52)) * rsign(g);
+        break;
+    case 1: /* h3 a few ulps from h2 */
+        h3 = h2;
+        for (int k = oracle_rng_int(g, 1, 3); k > 0; k--)
+            h3 = nextafter(h3, INFINITY);
+        break;
+    case 2: /* side a's breakpoint on side b's kink */
+        h3 = h2 + cfac[oracle_rng_int(g, 0, 4)] * da;
+        break;
+    case 3: { /* near the rescaling limits */
+        double sc = ldexp(1.0, oracle_rng_int(g, 0, 1) ? oracle_rng_int(g, 495, 500)
+                                                         : oracle_rng_int(g, -500, -495));
+        h2 *= sc;
+        h3 *= sc;
+        da *= sc;
+        db *= sc;
+        break;
+    }
+    default: /* side b's breakpoint on side a's kink */
+        h2 = h3 + cfac[oracle_rng_int(g, 0, 4)] * db;
+        break;
+    }
+    h[0] = h2 + da;
+    h[1] = h2;
+    h[2] = h3;
+    h[3] = h3 + db;
+    if (oracle_rng_next(g) & 1)
+        for (int i = 0; i < 4; i++)
+            h[i] = -h[i];
+    if (oracle_rng_next(g) & 1) {
         double t0 = h[0], t1 = h[1];
         h[0] = h[3];
         h[1] = h[2];
@@ -187,8 +242,11 @@ static void mix_window(oracle_rng *g, int mix, double *h)
     case MIX_ROOTS:
         root_window(g, h);
         return;
+    case MIX_EDGES:
+        edge_window(g, h);
+        return;
     default:
-        mix_window(g, oracle_rng_int(g, 0, MIX_ROOTS), h);
+        mix_window(g, oracle_rng_int(g, 0, MIX_EDGES), h);
         return;
     }
     for (int i = 0; i < 4; i++)
