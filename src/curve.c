@@ -114,41 +114,64 @@ void l1s_curve_free(l1s_curve *curve)
     free(curve);
 }
 
-/* Rows of segments lo..hi-1. */
-static void build_rows(l1s_curve *cv, const double *w, size_t lo, size_t hi)
+/* Rows of segments lo..hi-1 from the knots' parameters u and D^0..D^K in
+ * derivs (the caller's arrays or the curve's own: the same values).
+ * Inlined with a constant order (build_rows), which unrolls the row's
+ * loops; the operations and their order are the same for every order. */
+static L1S_HERMITE_INLINE void build_rows_k(l1s_curve *cv, int order, const double *w,
+                                            const double *u, const double *derivs, size_t lo,
+                                            size_t hi)
 {
     size_t n = cv->n, d = cv->d, block = n * d, width = (size_t)cv->deg + 1;
-    const double *derivs = cv->derivs;
+    double *rows = cv->rows;
+    int *row_exp = cv->row_exp;
     for (size_t i = lo; i < hi; i++) {
         size_t j = i + 1 == n ? 0 : i + 1;
         int q;
-        double m = l1s_split_diff(cv->u[i], cv->u[i + 1], &q);
+        double m = l1s_split_diff(u[i], i + 1 == n ? cv->u[n] : u[i + 1], &q);
         double fpow[L1S_MAX_ORDER + 1];
-        l1s_hermite_powers(cv->order, m, fpow);
+        l1s_hermite_powers(order, m, fpow);
         cv->inv_du[i] = 1.0 / m;
         cv->du_exp[i] = q;
         for (size_t c = 0; c < d; c++)
-            cv->row_exp[i * d + c] =
-                l1s_hermite_row(cv->order, w, fpow, q, derivs + i * d + c, derivs + j * d + c,
-                                block, cv->rows + (i * d + c) * width);
+            row_exp[i * d + c] =
+                l1s_hermite_row(order, w, fpow, q, derivs + i * d + c, derivs + j * d + c, block,
+                                rows + (i * d + c) * width);
     }
 }
 
-/* The bucket edge g of the lookup grid. */
-static double grid_edge(const l1s_curve *cv, size_t g)
+static void build_rows(l1s_curve *cv, const double *w, const double *u, const double *derivs,
+                       size_t lo, size_t hi)
 {
-    double a = cv->u[0], b = cv->u[cv->nseg];
+    switch (cv->order) {
+    case 1:
+        build_rows_k(cv, 1, w, u, derivs, lo, hi);
+        break;
+    case 2:
+        build_rows_k(cv, 2, w, u, derivs, lo, hi);
+        break;
+    case 3:
+        build_rows_k(cv, 3, w, u, derivs, lo, hi);
+        break;
+    default:
+        build_rows_k(cv, cv->order, w, u, derivs, lo, hi);
+    }
+}
+
+/* The bucket edge g of the lookup grid over [a, b]. */
+static double grid_edge(const l1s_curve *cv, double a, double b, size_t g)
+{
     return g == cv->nseg ? b : a + (b - a) * ((double)g / (double)cv->nseg);
 }
 
 /* Grid entries g0..g1-1: grid[g] is the largest seg < nseg with u[seg] <=
  * edge g (0 if none), so bucket g's parameters lie in segments
- * grid[g]..grid[g+1]. */
-static void build_grid(l1s_curve *cv, size_t g0, size_t g1)
+ * grid[g]..grid[g+1]. u: the knots' parameters (u[0..nseg-1] are read),
+ * a = u[0] and b the end. */
+static void build_grid(l1s_curve *cv, const double *u, double a, double b, size_t g0, size_t g1)
 {
-    const double *u = cv->u;
     size_t last = cv->nseg - 1;
-    double e = grid_edge(cv, g0);
+    double e = grid_edge(cv, a, b, g0);
     size_t lo = 0, hi = last; /* the largest seg <= last with u[seg] <= e */
     while (lo < hi) {
         size_t mid = lo + (hi - lo + 1) / 2;
@@ -159,32 +182,68 @@ static void build_grid(l1s_curve *cv, size_t g0, size_t g1)
     }
     size_t seg = lo;
     for (size_t g = g0; g < g1; g++) {
-        e = grid_edge(cv, g);
+        e = grid_edge(cv, a, b, g);
         while (seg < last && u[seg + 1] <= e)
             seg++;
         cv->grid[g] = seg;
     }
 }
 
-/* Takes ownership of u (n doubles, strictly increasing) and derivs (K + 1
- * blocks of n x d, sizes already checked against overflow) whatever the
- * outcome. */
-static l1s_status build(l1s_curve **out, size_t n, size_t d, int order, int closed, double *u,
-                        double period_end, double *derivs)
+/* Copies x[0..count) to y and returns 1 if every value is finite. On the
+ * bits, so that the loop vectorises: a double is infinite or NaN when its
+ * exponent field is all ones, and only then does adding 1 to the field
+ * carry into the sign bit. */
+static int copy_finite(double *restrict y, const double *restrict x, size_t count)
 {
-    /* The rows take 2 (K + 1) n d doubles, twice the data. */
-    if (n * d > SIZE_MAX / (2 * ((size_t)order + 1) * sizeof(double)) || n == SIZE_MAX) {
-        free(u);
-        free(derivs);
-        return L1S_ERR_OVERFLOW;
+    const uint64_t field = (uint64_t)0x7ff << 52, one = (uint64_t)1 << 52;
+    uint64_t acc = 0;
+    for (size_t i = 0; i < count; i++) {
+        uint64_t b;
+        memcpy(&b, x + i, sizeof b);
+        memcpy(y + i, &b, sizeof b);
+        acc |= (b & field) + one;
     }
+    return (acc >> 63) == 0;
+}
+
+/* What a task of l1s_curve_from_derivs found wrong in the caller's data. */
+enum { BAD_U_FINITE = 1, BAD_U_ORDER = 2, BAD_DERIVS = 4 };
+
+/* The caller's data of segments lo..hi-1 (l1s_curve_from_derivs): checks
+ * the parameters u[lo..hi] of these segments (finite, increasing; u[n] is
+ * the curve's end, already checked) and copies and checks knots lo..khi-1
+ * of every block (khi = hi, and n for the last task of an open curve), so
+ * that each part of the curve's arrays is first touched by the worker that
+ * builds the rows next to it. Returns the BAD_ flags. */
+static int take_knots(l1s_curve *cv, const double *u, const double *derivs, size_t lo, size_t hi)
+{
+    size_t n = cv->n, d = cv->d, block = n * d, khi = hi == cv->nseg ? n : hi;
+    size_t top = hi < n ? hi : n - 1; /* closed: the last segment ends at u[n] */
+    int inc = top == hi || cv->u[n] > u[n - 1];
+    for (size_t i = lo; i < top; i++)
+        inc &= u[i + 1] > u[i];
+    int bad =
+        (copy_finite(cv->u + lo, u + lo, khi - lo) ? 0 : BAD_U_FINITE) | (inc ? 0 : BAD_U_ORDER);
+    for (size_t j = 0; j <= (size_t)cv->order; j++) {
+        size_t o = j * block + lo * d;
+        if (!copy_finite(cv->derivs + o, derivs + o, (khi - lo) * d))
+            bad |= BAD_DERIVS;
+    }
+    return bad;
+}
+
+/* The curve's fixed fields, with u (n + 1 doubles, u[n] unset) and derivs
+ * (K + 1 blocks of n x d) taken over; NULL without memory (then u and
+ * derivs are freed). Sizes were checked against overflow. */
+static l1s_curve *curve_new(size_t n, size_t d, int order, int closed, double *u, double period_end,
+                            double *derivs)
+{
     l1s_curve *cv = calloc(1, sizeof *cv);
-    double *u1 = cv ? realloc(u, (n + 1) * sizeof(double)) : NULL;
-    if (!u1) {
+    if (!cv || !u || !derivs) {
         free(cv);
         free(u);
         free(derivs);
-        return L1S_ERR_NOMEM;
+        return NULL;
     }
     cv->n = n;
     cv->d = d;
@@ -192,8 +251,7 @@ static l1s_status build(l1s_curve **out, size_t n, size_t d, int order, int clos
     cv->order = order;
     cv->closed = closed != 0;
     cv->deg = 2 * order + 1;
-    cv->u = u1;
-    cv->u[n] = closed ? period_end : u1[n - 1];
+    cv->u = u;
     cv->derivs = derivs;
     cv->length_tol = L1S_LENGTH_TOL_DEFAULT;
     atomic_init(&cv->lengths, NULL);
@@ -206,42 +264,77 @@ static l1s_status build(l1s_curve **out, size_t n, size_t d, int order, int clos
     cv->grid = l1s_curve_alloc((nseg + 1) * sizeof(size_t));
     if (!cv->inv_du || !cv->du_exp || !cv->rows || !cv->row_exp || !cv->grid) {
         l1s_curve_free(cv);
-        return L1S_ERR_NOMEM;
+        return NULL;
     }
+    /* u[n]: the end (closed: of the period). Written before any worker
+     * reads it. */
+    cv->u[n] = closed ? period_end : NAN;
+    return cv;
+}
+
+/*
+ * Builds the rows and the grid of cv over the team, in one pass over the
+ * data. src_u == NULL: cv->u and cv->derivs hold checked data (a fit's).
+ * Else they are untouched memory, and each task first takes its part of
+ * the caller's src_u and src_derivs (take_knots: checked, copied) and then
+ * builds its rows from the caller's arrays, which hold the same values
+ * (read there because the next task's knot may not be copied yet).
+ * Frees cv on failure. Every value is a function of its own segment's
+ * data: the team's size never changes a bit.
+ */
+static l1s_status build(l1s_curve **out, l1s_curve *cv, const double *src_u,
+                        const double *src_derivs)
+{
+    size_t n = cv->n, nseg = cv->nseg;
     double w[(L1S_MAX_ORDER + 1) * (L1S_MAX_ORDER + 1)];
-    l1s_hermite_weights(order, w);
-    double a = cv->u[0], b = cv->u[nseg];
+    l1s_hermite_weights(cv->order, w);
+    const double *u = src_u ? src_u : cv->u;
+    const double *derivs = src_u ? src_derivs : cv->derivs;
+    double a = u[0], b = cv->closed ? cv->u[n] : u[n - 1];
+    if (!cv->closed)
+        cv->u[n] = b;
     cv->grid_scale = (double)nseg / (b - a);
     size_t nc = chunks_of(nseg), ng = chunks_of(nseg + 1);
-    int team = l1s_curve_team(nseg * d);
+    /* Shared atomics, not reduction clauses: the combination of a
+     * reduction runs after the worker's last statement, out of sight of the
+     * TSan release below. */
+    atomic_int bad;
+    atomic_init(&bad, 0);
+    int team = l1s_curve_team(nseg * cv->d);
     l1s_curve_sync_release();
 #pragma omp parallel num_threads(team) if (team > 1)
     {
         l1s_curve_sync_acquire();
 #pragma omp for schedule(static) nowait
         for (size_t c = 0; c < nc; c++) {
-            size_t hi = (c + 1) * CHUNK;
-            build_rows(cv, w, c * CHUNK, hi < nseg ? hi : nseg);
+            size_t lo = c * CHUNK, hi = lo + CHUNK < nseg ? lo + CHUNK : nseg;
+            int f = src_u ? take_knots(cv, src_u, src_derivs, lo, hi) : 0;
+            if (f)
+                atomic_fetch_or_explicit(&bad, f, memory_order_relaxed);
+            /* Bad data make no rows (the exponent arithmetic assumes
+             * du > 0); the curve is not returned. */
+            if (!f)
+                build_rows(cv, w, u, derivs, lo, hi);
         }
 #pragma omp for schedule(static) nowait
         for (size_t c = 0; c < ng; c++) {
             size_t hi = (c + 1) * CHUNK;
-            build_grid(cv, c * CHUNK, hi < nseg + 1 ? hi : nseg + 1);
+            build_grid(cv, u, a, b, c * CHUNK, hi < nseg + 1 ? hi : nseg + 1);
         }
         l1s_curve_sync_release();
     }
     l1s_curve_sync_acquire();
+    int f = atomic_load(&bad);
+    if (f) {
+        l1s_curve_free(cv);
+        /* The serial checks' order: non-finite parameters, then their
+         * order, then the derivatives. */
+        return f & BAD_U_FINITE  ? L1S_ERR_NOT_FINITE
+               : f & BAD_U_ORDER ? L1S_ERR_NOT_INCREASING
+                                 : L1S_ERR_NOT_FINITE;
+    }
     *out = cv;
     return L1S_OK;
-}
-
-/* 1 if every value of x[lo..hi) is finite. */
-static int all_finite(const double *x, size_t lo, size_t hi)
-{
-    int ok = 1;
-    for (size_t i = lo; i < hi; i++)
-        ok &= isfinite(x[i]) != 0;
-    return ok;
 }
 
 l1s_status l1s_curve_from_derivs(l1s_curve **out, size_t n, size_t d, int order, int closed,
@@ -262,55 +355,17 @@ l1s_status l1s_curve_from_derivs(l1s_curve **out, size_t n, size_t d, int order,
     size_t k1 = (size_t)order + 1;
     if (d > SIZE_MAX / n || n * d > SIZE_MAX / (2 * k1 * sizeof(double)) || n == SIZE_MAX)
         return L1S_ERR_OVERFLOW;
-    size_t total = k1 * n * d;
-    for (size_t i = 0; i < n; i++)
-        if (!isfinite(u[i]))
-            return L1S_ERR_NOT_FINITE;
+    /* The end of a closed curve, which no task owns, is checked here; the
+     * rest of the caller's data by the team (build, take_knots), with the
+     * statuses of the serial checks: a parameter that is not finite first,
+     * then one out of order, then a derivative that is not finite. */
     if (closed && !isfinite(period_end))
         return L1S_ERR_NOT_FINITE;
-    for (size_t i = 1; i < n; i++)
-        if (!(u[i] > u[i - 1]))
-            return L1S_ERR_NOT_INCREASING;
-    /* The closing segment continues the parameters: same status. */
-    if (closed && !(period_end > u[n - 1]))
-        return L1S_ERR_NOT_INCREASING;
-    double *uc = malloc(n * sizeof(double));
-    double *dc = l1s_curve_alloc(total * sizeof(double));
-    if (!uc || !dc) {
-        free(uc);
-        free(dc);
+    l1s_curve *cv = curve_new(n, d, order, closed, l1s_curve_alloc((n + 1) * sizeof(double)),
+                              period_end, l1s_curve_alloc(k1 * n * d * sizeof(double)));
+    if (!cv)
         return L1S_ERR_NOMEM;
-    }
-    memcpy(uc, u, n * sizeof(double));
-    /* Checked and copied by the team, each part by the worker that will
-     * build the rows next to it (first touch). */
-    size_t nc = chunks_of(total);
-    /* Shared atomics, not reduction clauses: the combination of a
-     * reduction runs after the worker's last statement, out of sight of the
-     * TSan release below. */
-    atomic_int finite;
-    atomic_init(&finite, 1);
-    int team = l1s_curve_team(total);
-    l1s_curve_sync_release();
-#pragma omp parallel num_threads(team) if (team > 1)
-    {
-        l1s_curve_sync_acquire();
-#pragma omp for schedule(static)
-        for (size_t c = 0; c < nc; c++) {
-            size_t lo = c * CHUNK, hi = lo + CHUNK < total ? lo + CHUNK : total;
-            if (!all_finite(derivs, lo, hi))
-                atomic_store_explicit(&finite, 0, memory_order_relaxed);
-            memcpy(dc + lo, derivs + lo, (hi - lo) * sizeof(double));
-        }
-        l1s_curve_sync_release();
-    }
-    l1s_curve_sync_acquire();
-    if (!atomic_load(&finite)) {
-        free(uc);
-        free(dc);
-        return L1S_ERR_NOT_FINITE;
-    }
-    return build(out, n, d, order, closed, uc, period_end, dc);
+    return build(out, cv, u, derivs);
 }
 
 static l1s_status fit_and_build(l1s_curve **out, int functional, size_t n, size_t d,
@@ -326,7 +381,18 @@ static l1s_status fit_and_build(l1s_curve **out, int functional, size_t n, size_
         l1s_fit_hermite(functional, n, d, values, params, options, method, ctx, report, &h);
     if (st != L1S_OK)
         return st;
-    return build(out, h.knots, d, h.order, h.closed, h.u, h.period_end, h.derivs);
+    /* The rows take 2 (K + 1) n d doubles, twice the data. */
+    size_t k1 = (size_t)h.order + 1;
+    if (h.knots * d > SIZE_MAX / (2 * k1 * sizeof(double)) || h.knots == SIZE_MAX) {
+        free(h.u);
+        free(h.derivs);
+        return L1S_ERR_OVERFLOW;
+    }
+    double *u1 = realloc(h.u, (h.knots + 1) * sizeof(double));
+    if (!u1)
+        free(h.u);
+    l1s_curve *cv = curve_new(h.knots, d, h.order, h.closed, u1, h.period_end, h.derivs);
+    return cv ? build(out, cv, NULL, NULL) : L1S_ERR_NOMEM;
 }
 
 l1s_status l1s_curve_fit_with(l1s_curve **out, size_t n, size_t d, const double *points,

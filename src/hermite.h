@@ -100,9 +100,27 @@ static inline double l1s_split_diff(double a, double b, int *e)
  * control points from each end. */
 void l1s_hermite_weights(int order, double *w);
 
+/* Inline where it is hot (curve.c builds every row with it): a caller that
+ * passes a constant order gets the loops unrolled. */
+#if defined(__GNUC__)
+#define L1S_HERMITE_INLINE inline __attribute__((always_inline))
+#else
+#define L1S_HERMITE_INLINE inline
+#endif
+
 /* The scaled powers of a segment's length du = m 2^q (1 <= m < 2):
  * fpow[i] = m^i / i!, i = 0..K, so that du^i / i! = fpow[i] 2^(i q). */
-void l1s_hermite_powers(int order, double m, double *fpow);
+static L1S_HERMITE_INLINE void l1s_hermite_powers(int order, double m, double *fpow)
+{
+    /* The same operations as du^i / i! built up in plain doubles, on the
+     * mantissa: the results differ from those by exactly 2^(i q). */
+    fpow[0] = 1.0;
+    double f = 1.0;
+    for (int i = 1; i <= order; i++) {
+        f = f * m / (double)i;
+        fpow[i] = f;
+    }
+}
 
 /*
  * One coordinate of one segment: left[j * stride] and right[j * stride] are
@@ -110,8 +128,56 @@ void l1s_hermite_powers(int order, double m, double *fpow);
  * l1s_hermite_powers of m), w the table of l1s_hermite_weights. Writes the
  * N + 1 doubles of row and returns its exponent E.
  */
-int l1s_hermite_row(int order, const double *w, const double *fpow, int q, const double *left,
-                    const double *right, size_t stride, double *row);
+static L1S_HERMITE_INLINE int l1s_hermite_row(int order, const double *w, const double *fpow, int q,
+                                              const double *left, const double *right,
+                                              size_t stride, double *row)
+{
+    int n = 2 * order + 1, k1 = order + 1;
+    /* Two-point Taylor data in s: a_i = du^i D^i / i! at the left end, and
+     * c_i = (-du)^i D^i / i! at the right end (in the variable 1 - s), each
+     * as a mantissa and an exponent: their plain products may overflow or
+     * underflow where the row itself is representable. */
+    double am[L1S_MAX_ORDER + 1], cm[L1S_MAX_ORDER + 1];
+    int ae[L1S_MAX_ORDER + 1], ce[L1S_MAX_ORDER + 1];
+    int je;
+    double jm = l1s_split_diff(left[0], right[0], &je);
+    int top = je;
+    for (int i = 1; i <= order; i++) {
+        int el, er;
+        double ml = l1s_split(left[(size_t)i * stride], &el);
+        double mr = l1s_split(right[(size_t)i * stride], &er);
+        am[i] = fpow[i] * ml;
+        cm[i] = (i % 2 ? -fpow[i] : fpow[i]) * mr;
+        /* fpow[i] * m lies in [2^-45, 2^18): its exponent is e + i q +
+         * ilogb, bounded by i q + e + 17 (a cheap, scale-free bound). */
+        ae[i] = ml != 0.0 ? el + i * q : L1S_EXP_ZERO;
+        ce[i] = mr != 0.0 ? er + i * q : L1S_EXP_ZERO;
+        top = ae[i] > top ? ae[i] : top;
+        top = ce[i] > top ? ce[i] : top;
+    }
+    if (top == L1S_EXP_ZERO)
+        top = 0; /* a constant row: all differences are zero */
+    double jump = l1s_mul_pow2(jm, je - top);
+    double a[L1S_MAX_ORDER + 1], c[L1S_MAX_ORDER + 1];
+    for (int i = 1; i <= order; i++) {
+        a[i] = l1s_mul_pow2(am[i], ae[i] - top);
+        c[i] = l1s_mul_pow2(cm[i], ce[i] - top);
+    }
+    row[0] = left[0];
+    row[n] = jump;
+    /* b_j = sum_{i <= j} C(j,i)/C(N,i) a_i from each end; the a_0 term is
+     * b_0 and drops out of b_j - b_0, the c_0 term is b_N = b_0 + jump. */
+    for (int j = 1; j <= order; j++) {
+        double sl = 0.0, sr = 0.0;
+        for (int i = 1; i <= j; i++) {
+            sl += w[j * k1 + i] * a[i];
+            sr += w[j * k1 + i] * c[i];
+        }
+        row[j] = sl;
+        row[n - j] = jump + sr;
+    }
+    return top;
+}
 
 /* Evaluation is inline: it is the hot loop of l1s_curve_eval. */
 
