@@ -66,18 +66,25 @@ int l1s_curve_team(size_t count)
 /* Arrays of this size and above are aligned to 2 MiB and marked for
  * transparent huge pages: first-touch page faults of 4 KiB pages were most
  * of the time of building a curve (one fault per 4 KiB, about 0.5 s for the
- * 200 MiB of a 1e6-point curve in R^3 at K = 2, on the development VM). */
-#define HUGE_MIN ((size_t)8 << 20)
+ * 200 MiB of a 1e6-point curve in R^3 at K = 2, on the development VM).
+ * From one huge page up, in whole huge pages: with a threshold of 8 MiB
+ * and the exact size, the parameters, steps, exponents and grid of that
+ * curve (4-8 MB each) and the arrays' last partial pages still took about
+ * 8000 faults a build. */
+#define HUGE_MIN ((size_t)2 << 20)
 #define HUGE_ALIGN ((size_t)2 << 20)
 
 void *l1s_curve_alloc(size_t bytes)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (bytes >= HUGE_MIN) {
+    if (bytes >= HUGE_MIN && bytes <= SIZE_MAX - HUGE_ALIGN) {
+        /* Whole huge pages: the last one, partly used, would otherwise
+         * reach past the mapping and fault in 4 KiB at a time. */
+        size_t whole = (bytes + HUGE_ALIGN - 1) & ~(HUGE_ALIGN - 1);
         void *p = NULL;
-        if (posix_memalign(&p, HUGE_ALIGN, bytes) != 0)
+        if (posix_memalign(&p, HUGE_ALIGN, whole) != 0)
             return NULL;
-        (void)madvise(p, bytes, MADV_HUGEPAGE); /* advice only: ignore failure */
+        (void)madvise(p, whole, MADV_HUGEPAGE); /* advice only: ignore failure */
         return p;
     }
 #endif
@@ -377,8 +384,8 @@ static l1s_status fit_and_build(l1s_curve **out, int functional, size_t n, size_
         return L1S_ERR_NULL;
     *out = NULL;
     l1s_hermite_data h;
-    l1s_status st =
-        l1s_fit_hermite(functional, n, d, values, params, options, method, ctx, report, &h);
+    l1s_status st = l1s_fit_hermite(functional, n, d, values, params, options, method, ctx, report,
+                                    l1s_curve_alloc, &h);
     if (st != L1S_OK)
         return st;
     /* The rows take 2 (K + 1) n d doubles, twice the data. */

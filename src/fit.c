@@ -465,9 +465,25 @@ l1s_status l1s_kept_rows(size_t n, size_t d, const double *points, const l1s_opt
     return L1S_OK;
 }
 
+/* D^0 of the knots into the output's first block, over the team. */
+typedef struct copy_scan {
+    double *dst;
+    const double *src;
+    size_t count;
+} copy_scan;
+
+static size_t copy_chunk(size_t c, void *ctx)
+{
+    const copy_scan *s = ctx;
+    size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < s->count ? lo + PREP_CHUNK : s->count;
+    memcpy(s->dst + lo, s->src + lo, (hi - lo) * sizeof(double));
+    return s->count;
+}
+
 l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
                            const double *params, const l1s_options *options, l1s_method_fn method,
-                           void *ctx, l1s_report *report, l1s_hermite_data *out)
+                           void *ctx, l1s_report *report, void *(*alloc)(size_t),
+                           l1s_hermite_data *out)
 {
     prep p;
     l1s_report_init(report);
@@ -481,14 +497,21 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
         return st;
     }
     size_t m = p.seq.n, k1 = (size_t)p.opt.order + 1;
-    /* m >= 2 knots after a successful preparation. */
-    double *u = malloc((m ? m : 1) * sizeof(double));
-    double *D = malloc((m ? k1 * m * d : 1) * sizeof(double));
+    /* m >= 2 knots after a successful preparation. The chordal parameters
+     * the preparation made are taken over, not copied. */
+    double *u = p.owned_u && p.u == p.owned_u ? p.owned_u : malloc((m ? m : 1) * sizeof(double));
+    if (u == p.owned_u)
+        p.owned_u = NULL;
+    else if (u)
+        memcpy(u, p.u, m * sizeof(double));
+    /* The engine and the team write the output: each faults in its part. */
+    double *D = alloc(m ? k1 * m * d * sizeof(double) : 1);
     if (!u || !D) {
         st = l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
     } else {
-        memcpy(u, p.u, m * sizeof(double));
-        memcpy(D, p.pts, m * d * sizeof(double));
+        copy_scan cs = {D, p.pts, m * d};
+        int team = prep_team(&p, m);
+        (void)l1s_team_first((m * d + PREP_CHUNK - 1) / PREP_CHUNK, team, copy_chunk, &cs, m * d);
         st = run_engine(&p, method, ctx, D + m * d, report);
     }
     if (st == L1S_OK) {

@@ -27,13 +27,16 @@ typedef struct l1s_hermite_data {
 
 /*
  * Fits and returns freshly allocated Hermite data in *out (the caller frees
- * out->u and out->derivs with free()). functional != 0: values = y (n x d),
- * params = x (required), and the AXES frame is used whatever options->frame
- * says. Else values = points, params = u or NULL for chordal. method: NULL
- * for the local method, else the caller's (l1s_method_fn).
+ * out->u and out->derivs with free()). out->derivs comes from alloc (memory
+ * that free() releases), written first by the team and the engine.
+ * functional != 0: values = y (n x d), params = x (required), and the AXES
+ * frame is used whatever options->frame says. Else values = points, params
+ * = u or NULL for chordal. method: NULL for the local method, else the
+ * caller's (l1s_method_fn).
  */
 l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
                            const double *params, const l1s_options *options, l1s_method_fn method,
-                           void *ctx, l1s_report *report, l1s_hermite_data *out);
+                           void *ctx, l1s_report *report, void *(*alloc)(size_t),
+                           l1s_hermite_data *out);
 
 #endif
