@@ -395,10 +395,8 @@ static l1s_status fit_and_build(l1s_curve **out, int functional, size_t n, size_
         free(h.derivs);
         return L1S_ERR_OVERFLOW;
     }
-    double *u1 = realloc(h.u, (h.knots + 1) * sizeof(double));
-    if (!u1)
-        free(h.u);
-    l1s_curve *cv = curve_new(h.knots, d, h.order, h.closed, u1, h.period_end, h.derivs);
+    /* h.u has room for the end, u[n]. */
+    l1s_curve *cv = curve_new(h.knots, d, h.order, h.closed, h.u, h.period_end, h.derivs);
     return cv ? build(out, cv, NULL, NULL) : L1S_ERR_NOMEM;
 }
 

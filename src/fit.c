@@ -490,19 +490,23 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
     if (!out)
         return l1s_fail(report, L1S_ERR_NULL, 0, 0);
     memset(out, 0, sizeof *out);
+    /* The knots' parameters go where the curve keeps them (alloc, room for
+     * its end): a curve's preparation writes them there. Without that
+     * memory the preparation allocates its own and they are copied. */
+    double *ub = !functional && n >= 2 && n < SIZE_MAX / sizeof(double) - 1
+                     ? alloc((n + 1) * sizeof(double))
+                     : NULL;
     l1s_status st = functional ? prepare_functional(n, d, params, values, options, report, &p)
-                               : prepare_curve(n, d, values, params, options, report, NULL, &p);
+                               : prepare_curve(n, d, values, params, options, report, ub, &p);
     if (st != L1S_OK) {
+        free(ub);
         prep_free(&p);
         return st;
     }
     size_t m = p.seq.n, k1 = (size_t)p.opt.order + 1;
-    /* m >= 2 knots after a successful preparation. The chordal parameters
-     * the preparation made are taken over, not copied. */
-    double *u = p.owned_u && p.u == p.owned_u ? p.owned_u : malloc((m ? m : 1) * sizeof(double));
-    if (u == p.owned_u)
-        p.owned_u = NULL;
-    else if (u)
+    /* m >= 2 knots after a successful preparation (ub: m <= n). */
+    double *u = ub ? ub : alloc((m + 1) * sizeof(double));
+    if (u && !ub)
         memcpy(u, p.u, m * sizeof(double));
     /* The engine and the team write the output: each faults in its part. */
     double *D = alloc(m ? k1 * m * d * sizeof(double) : 1);

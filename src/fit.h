@@ -27,8 +27,9 @@ typedef struct l1s_hermite_data {
 
 /*
  * Fits and returns freshly allocated Hermite data in *out (the caller frees
- * out->u and out->derivs with free()). out->derivs comes from alloc (memory
- * that free() releases), written first by the team and the engine.
+ * out->u and out->derivs with free()). Both come from alloc (memory that
+ * free() releases), out->u with room for knots + 1 values, out->derivs
+ * written first by the team and the engine.
  * functional != 0: values = y (n x d), params = x (required), and the AXES
  * frame is used whatever options->frame says. Else values = points, params
  * = u or NULL for chordal. method: NULL for the local method, else the
