@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
-/* The Hermite segment in Bernstein form: construction (see hermite.h). */
+/* The Hermite segment in Bernstein form: the conversion weights (the row
+ * itself and the powers of du are inline in hermite.h, for the build loop). */
 #include "hermite.h"
 
 static double binomial(int n, int k)
