@@ -465,30 +465,57 @@ l1s_status l1s_kept_rows(size_t n, size_t d, const double *points, const l1s_opt
     return L1S_OK;
 }
 
+/* D^0 of the knots into the output's first block, over the team. */
+typedef struct copy_scan {
+    double *dst;
+    const double *src;
+    size_t count;
+} copy_scan;
+
+static size_t copy_chunk(size_t c, void *ctx)
+{
+    const copy_scan *s = ctx;
+    size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < s->count ? lo + PREP_CHUNK : s->count;
+    memcpy(s->dst + lo, s->src + lo, (hi - lo) * sizeof(double));
+    return s->count;
+}
+
 l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
                            const double *params, const l1s_options *options, l1s_method_fn method,
-                           void *ctx, l1s_report *report, l1s_hermite_data *out)
+                           void *ctx, l1s_report *report, void *(*alloc)(size_t),
+                           l1s_hermite_data *out)
 {
     prep p;
     l1s_report_init(report);
     if (!out)
         return l1s_fail(report, L1S_ERR_NULL, 0, 0);
     memset(out, 0, sizeof *out);
+    /* The knots' parameters go where the curve keeps them (alloc, room for
+     * its end): a curve's preparation writes them there. Without that
+     * memory the preparation allocates its own and they are copied. */
+    double *ub = !functional && n >= 2 && n < SIZE_MAX / sizeof(double) - 1
+                     ? alloc((n + 1) * sizeof(double))
+                     : NULL;
     l1s_status st = functional ? prepare_functional(n, d, params, values, options, report, &p)
-                               : prepare_curve(n, d, values, params, options, report, NULL, &p);
+                               : prepare_curve(n, d, values, params, options, report, ub, &p);
     if (st != L1S_OK) {
+        free(ub);
         prep_free(&p);
         return st;
     }
     size_t m = p.seq.n, k1 = (size_t)p.opt.order + 1;
-    /* m >= 2 knots after a successful preparation. */
-    double *u = malloc((m ? m : 1) * sizeof(double));
-    double *D = malloc((m ? k1 * m * d : 1) * sizeof(double));
+    /* m >= 2 knots after a successful preparation (ub: m <= n). */
+    double *u = ub ? ub : alloc((m + 1) * sizeof(double));
+    if (u && !ub)
+        memcpy(u, p.u, m * sizeof(double));
+    /* The engine and the team write the output: each faults in its part. */
+    double *D = alloc(m ? k1 * m * d * sizeof(double) : 1);
     if (!u || !D) {
         st = l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
     } else {
-        memcpy(u, p.u, m * sizeof(double));
-        memcpy(D, p.pts, m * d * sizeof(double));
+        copy_scan cs = {D, p.pts, m * d};
+        int team = prep_team(&p, m);
+        (void)l1s_team_first((m * d + PREP_CHUNK - 1) / PREP_CHUNK, team, copy_chunk, &cs, m * d);
         st = run_engine(&p, method, ctx, D + m * d, report);
     }
     if (st == L1S_OK) {
