@@ -77,7 +77,7 @@ static inline wb_mask mle(wb_mask m, wb_vd a, wb_vd b)
 /* Fused a b + c (the fast path's sign tests only). */
 #define WB_FMA(a, b, c) ((wb_vd)_mm512_fmadd_pd((__m512d)(a), (__m512d)(b), (__m512d)(c)))
 /* k ? a b - c : a, fused. */
-#define WB_MASK_FMS(a, k, b, c) \
+#define WB_MASK_FMS(a, k, b, c)                                                                    \
     ((wb_vd)_mm512_mask_fmsub_pd((__m512d)(a), (k), (__m512d)(b), (__m512d)(c)))
 #include "window_batch_impl.h"
 

@@ -77,8 +77,10 @@ static size_t compare_windows(const char *what, size_t n, const double *h)
                         print_message("%s, path %s%s: h = %.17g %.17g %.17g %.17g: scalar %.17g, "
                                       "batch %.17g\n",
                                       what, l1s_simd_name(l1s_simd_resolve(vector_paths[p])),
-                                      fast == 2 ? " (fast only)" : fast ? "" : " (general)", h1[i], h2[i], h3[i], h4[i], ref[i],
-                                      got[i]);
+                                      fast == 2 ? " (fast only)"
+                                      : fast    ? ""
+                                                : " (general)",
+                                      h1[i], h2[i], h3[i], h4[i], ref[i], got[i]);
                     bad++;
                 }
         }
@@ -103,8 +105,8 @@ enum {
                   equal breakpoints share a vector (the solver's two paths) */
     MIX_COUNT
 };
-static const char *const mix_name[MIX_COUNT] = {"gauss",  "walk",  "integer", "steps", "near-linear",
-                                                "scales", "roots", "edges",   "mixed"};
+static const char *const mix_name[MIX_COUNT] = {
+    "gauss", "walk", "integer", "steps", "near-linear", "scales", "roots", "edges", "mixed"};
 
 static double rsign(oracle_rng *g)
 {
@@ -161,7 +163,7 @@ static void edge_window(oracle_rng *g, double *h)
         break;
     case 3: { /* near the rescaling limits */
         double sc = ldexp(1.0, oracle_rng_int(g, 0, 1) ? oracle_rng_int(g, 495, 500)
-                                                         : oracle_rng_int(g, -500, -495));
+                                                       : oracle_rng_int(g, -500, -495));
         h2 *= sc;
         h3 *= sc;
         da *= sc;
