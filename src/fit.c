@@ -86,10 +86,25 @@ typedef struct finite_scan {
     size_t count;
 } finite_scan;
 
+/* 1 if v[lo..hi) holds an infinity or a NaN (exponent bits all ones): no
+ * branch in the loop, so it vectorises; the caller finds the index. */
+static int any_not_finite(const double *v, size_t lo, size_t hi)
+{
+    uint64_t bad = 0;
+    for (size_t i = lo; i < hi; i++) {
+        uint64_t b;
+        memcpy(&b, v + i, sizeof b);
+        bad |= (uint64_t)((b & 0x7ff0000000000000u) == 0x7ff0000000000000u);
+    }
+    return bad != 0;
+}
+
 static size_t finite_chunk(size_t c, void *ctx)
 {
     const finite_scan *f = ctx;
     size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < f->count ? lo + PREP_CHUNK : f->count;
+    if (!any_not_finite(f->v, lo, hi))
+        return f->count;
     for (size_t i = lo; i < hi; i++)
         if (!isfinite(f->v[i]))
             return i;
@@ -158,15 +173,46 @@ static l1s_status check_common(size_t n, size_t d, const double *values, const l
     return L1S_OK;
 }
 
-static l1s_status check_params(size_t n, const double *u, l1s_report *r)
+/* The caller's parameters (or abscissae) u: finite and increasing. Over
+ * the team in chunks; a chunk tests all its rows without a branch and only
+ * a chunk with a fault is walked row by row, which gives the serial loop's
+ * first fault (row i: not finite before not increasing). The event is
+ * 2 i + kind, kind 0 not finite, 1 not increasing; 2 n for none. */
+typedef struct param_scan {
+    const double *u;
+    size_t n;
+} param_scan;
+
+static size_t param_chunk(size_t c, void *ctx)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (!isfinite(u[i]))
-            return l1s_fail(r, L1S_ERR_NOT_FINITE, i, 0);
-        if (i > 0 && !(u[i] > u[i - 1]))
-            return l1s_fail(r, L1S_ERR_NOT_INCREASING, i, 0);
+    const param_scan *ps = ctx;
+    const double *u = ps->u;
+    size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < ps->n ? lo + PREP_CHUNK : ps->n;
+    int bad = any_not_finite(u, lo, hi);
+    if (!bad) {
+        uint64_t down = 0; /* all finite here: the order test is exact */
+        for (size_t i = lo > 0 ? lo : 1; i < hi; i++)
+            down |= (uint64_t) !(u[i] > u[i - 1]);
+        bad = down != 0;
     }
-    return L1S_OK;
+    if (!bad)
+        return 2 * ps->n;
+    for (size_t i = lo; i < hi; i++) {
+        if (!isfinite(u[i]))
+            return 2 * i;
+        if (i > 0 && !(u[i] > u[i - 1]))
+            return 2 * i + 1;
+    }
+    return 2 * ps->n;
+}
+
+static l1s_status check_params(size_t n, const double *u, int team, l1s_report *r)
+{
+    param_scan ps = {u, n};
+    size_t e = l1s_team_first((n + PREP_CHUNK - 1) / PREP_CHUNK, team, param_chunk, &ps, 2 * n);
+    if (e == 2 * n)
+        return L1S_OK;
+    return l1s_fail(r, e % 2 ? L1S_ERR_NOT_INCREASING : L1S_ERR_NOT_FINITE, e / 2, 0);
 }
 
 static l1s_status prepare_functional(size_t n, size_t m, const double *x, const double *y,
@@ -177,7 +223,7 @@ static l1s_status prepare_functional(size_t n, size_t m, const double *x, const 
         return st;
     if (!x)
         return l1s_fail(r, L1S_ERR_NULL, 0, 0);
-    if ((st = check_params(n, x, r)) != L1S_OK)
+    if ((st = check_params(n, x, prep_team(p, n), r)) != L1S_OK)
         return st;
     size_t knots = n;
     if (p->opt.closed) {
@@ -218,7 +264,7 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     l1s_status st = check_common(n, d, points, options, r, p);
     if (st != L1S_OK)
         return st;
-    if (u && (st = check_params(n, u, r)) != L1S_OK)
+    if (u && (st = check_params(n, u, prep_team(p, n), r)) != L1S_OK)
         return st;
     size_t m = n;
     const double *pts = points;

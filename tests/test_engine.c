@@ -371,6 +371,60 @@ static void test_front_end_team(void **state)
     free(o2);
 }
 
+/* The abscissae of a functional fit and the caller's parameters of a curve
+ * are checked over the team in chunks too: a fault injected at a known row
+ * (NaN, infinity, equal to or below the row before), alone or followed by
+ * another fault later, is reported at that row with that status by the
+ * team as by the serial engine. */
+static void test_params_team(void **state)
+{
+    (void)state;
+    size_t n = 70001;
+    double *x = malloc(n * sizeof(double)), *y = malloc(n * sizeof(double));
+    double *o = malloc(n * 2 * sizeof(double));
+    assert_true(x && y && o);
+    l1s_options a, b;
+    l1s_options_init(&a);
+    a.engine = L1S_ENGINE_SERIAL;
+    b = a;
+    b.engine = L1S_ENGINE_BATCH;
+    b.threads = 2;
+    static const size_t rows[] = {0, 1, 16383, 16384, 16385, 40000, 70000};
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++)
+        for (int kind = 0; kind < 5; kind++)
+            for (int curve = 0; curve <= 1; curve++) {
+                size_t i = rows[k];
+                if (kind >= 2 && i == 0)
+                    continue;
+                for (size_t j = 0; j < n; j++) {
+                    x[j] = 0.5 * (double)j + 1e-3 * (double)(j % 7);
+                    y[j] = (double)(j % 13);
+                }
+                l1s_status want = L1S_ERR_NOT_FINITE;
+                if (kind == 0)
+                    x[i] = NAN;
+                else if (kind == 1)
+                    x[i] = -INFINITY;
+                else {
+                    x[i] = kind == 2 ? x[i - 1] : x[i - 1] - 1.0;
+                    want = L1S_ERR_NOT_INCREASING;
+                }
+                if (kind == 4 && i + 3 < n)
+                    x[i + 3] = NAN; /* a later fault: the first one wins */
+                for (int t = 0; t < 2; t++) {
+                    l1s_report rep;
+                    const l1s_options *o_ = t ? &b : &a;
+                    l1s_status st = curve ? l1s_fit_curve(n, 1, y, x, o_, NULL, o, &rep)
+                                          : l1s_fit_functional(n, 1, x, y, o_, o, &rep);
+                    assert_int_equal(st, want);
+                    assert_int_equal(rep.index, i);
+                }
+            }
+    free(x);
+    free(y);
+    free(o);
+}
+
 /* Every pipeline worker is joined when the call returns. */
 static void test_pipeline_joins(void **state)
 {
@@ -420,7 +474,7 @@ int main(void)
         cmocka_unit_test(test_short_sequences), cmocka_unit_test(test_large),
         cmocka_unit_test(test_fit_api),         cmocka_unit_test(test_pipeline_joins),
         cmocka_unit_test(test_arguments),       cmocka_unit_test(test_steps_from_x),
-        cmocka_unit_test(test_front_end_team),
+        cmocka_unit_test(test_front_end_team),  cmocka_unit_test(test_params_team),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
