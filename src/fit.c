@@ -86,17 +86,27 @@ typedef struct finite_scan {
     size_t count;
 } finite_scan;
 
-/* 1 if v[lo..hi) holds an infinity or a NaN (exponent bits all ones): no
- * branch in the loop, so it vectorises; the caller finds the index. */
+/* The scans below have no branch inside a chunk (so they vectorise with
+ * plain 64-bit integer operations): with e the exponent bits of a double,
+ * e + 2^52 reaches the sign bit exactly when e is all ones (an infinity or
+ * a NaN). */
+#define SCAN_EXP 0x7ff0000000000000u
+#define SCAN_ULP 0x0010000000000000u
+
+static uint64_t scan_bits(double x)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+/* 1 if v[lo..hi) holds an infinity or a NaN; the caller finds the index. */
 static int any_not_finite(const double *v, size_t lo, size_t hi)
 {
-    uint64_t bad = 0;
-    for (size_t i = lo; i < hi; i++) {
-        uint64_t b;
-        memcpy(&b, v + i, sizeof b);
-        bad |= (uint64_t)((b & 0x7ff0000000000000u) == 0x7ff0000000000000u);
-    }
-    return bad != 0;
+    uint64_t acc = 0;
+    for (size_t i = lo; i < hi; i++)
+        acc |= (scan_bits(v[i]) & SCAN_EXP) + SCAN_ULP;
+    return (acc >> 63) != 0;
 }
 
 static size_t finite_chunk(size_t c, void *ctx)
@@ -188,14 +198,17 @@ static size_t param_chunk(size_t c, void *ctx)
     const param_scan *ps = ctx;
     const double *u = ps->u;
     size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < ps->n ? lo + PREP_CHUNK : ps->n;
-    int bad = any_not_finite(u, lo, hi);
-    if (!bad) {
-        uint64_t down = 0; /* all finite here: the order test is exact */
-        for (size_t i = lo > 0 ? lo : 1; i < hi; i++)
-            down |= (uint64_t) !(u[i] > u[i - 1]);
-        bad = down != 0;
+    /* Each t = u[i] - u[i-1] (i >= 1) is positive and finite where the
+     * rows are finite and increasing (no step of increasing doubles rounds
+     * to 0); t <= 0 sets the sign bit of t's bits (t < 0, -0) or of the
+     * bits minus 1 (+0), a non-finite t that of its exponent plus 2^52. A flag from an overflowing
+     * step of finite rows only sends the chunk to the row-by-row walk. */
+    uint64_t acc = lo == 0 ? (scan_bits(u[0]) & SCAN_EXP) + SCAN_ULP : 0;
+    for (size_t i = lo > 0 ? lo : 1; i < hi; i++) {
+        uint64_t t = scan_bits(u[i] - u[i - 1]);
+        acc |= t | (t - 1) | ((t & SCAN_EXP) + SCAN_ULP);
     }
-    if (!bad)
+    if (!(acc >> 63))
         return 2 * ps->n;
     for (size_t i = lo; i < hi; i++) {
         if (!isfinite(u[i]))

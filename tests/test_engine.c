@@ -373,7 +373,7 @@ static void test_front_end_team(void **state)
 
 /* The abscissae of a functional fit and the caller's parameters of a curve
  * are checked over the team in chunks too: a fault injected at a known row
- * (NaN, infinity, equal to or below the row before), alone or followed by
+ * (NaN, infinity, equal to or below the row before, -0 after +0), alone or followed by
  * another fault later, is reported at that row with that status by the
  * team as by the serial engine. */
 static void test_params_team(void **state)
@@ -391,10 +391,10 @@ static void test_params_team(void **state)
     b.threads = 2;
     static const size_t rows[] = {0, 1, 16383, 16384, 16385, 40000, 70000};
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++)
-        for (int kind = 0; kind < 5; kind++)
+        for (int kind = 0; kind < 6; kind++)
             for (int curve = 0; curve <= 1; curve++) {
                 size_t i = rows[k];
-                if (kind >= 2 && i == 0)
+                if ((kind >= 2 && i == 0) || (kind == 5 && i != 1))
                     continue;
                 for (size_t j = 0; j < n; j++) {
                     x[j] = 0.5 * (double)j + 1e-3 * (double)(j % 7);
@@ -407,6 +407,8 @@ static void test_params_team(void **state)
                     x[i] = -INFINITY;
                 else {
                     x[i] = kind == 2 ? x[i - 1] : x[i - 1] - 1.0;
+                    if (kind == 5) /* +0 then -0: equal (their difference is -0) */
+                        x[i] = -0.0;
                     want = L1S_ERR_NOT_INCREASING;
                 }
                 if (kind == 4 && i + 3 < n)
