@@ -42,8 +42,9 @@ void l1s_window_b3_batch_on(l1s_simd path, size_t n, const double *h1, const dou
 l1s_simd l1s_simd_set(l1s_simd want);
 
 /* 1 (the default): lanes go through the fast path first (window_fast_impl.h),
- * the lanes it doubts through the scalar solver (a few in a vector) or the
- * vector through the general vector solver (more); 2: the fast path, every
+ * the lanes it doubts through the scalar solver (up to half a vector) or the
+ * vector through the general vector solver (more, and then the next 8
+ * vectors straight through it); 2: the fast path, every
  * doubted lane through the scalar solver; 0: every lane through the general
  * vector solver. Tests compare all three; same bits every way. */
 extern int l1s_window_fast;

@@ -494,15 +494,24 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
     /* Doubted lanes of a vector up to `few` go to the scalar solver one by
      * one, more to the general vector solver (2: always one by one, so that
      * tests see every lane the fast path decides). */
-    const int few = fast == 2 ? WB_LANES : WB_LANES / 4;
+    const int few = fast == 2 ? WB_LANES : WB_LANES / 2;
+    /* After a vector with many doubted lanes the next ones go straight to
+     * the general solver (data with long runs of ties, zeros or steps),
+     * until the fast path is tried again (never with fast == 2). */
+    enum { SKIP = 8 };
+    int skip = 0;
     const vd zero_v = splat(0.0);
     for (; i + WB_LANES <= n; i += WB_LANES) {
         vd g1 = load(h1 + i), g2 = load(h2 + i), g3 = load(h3 + i), g4 = load(h4 + i);
         wb_mask ok = plain_lanes(g1, g2, g3, g4), doubt = ok;
         vd r = zero_v;
-        if (fast)
+        int tried = fast && !skip;
+        skip -= skip > 0;
+        if (tried)
             r = solve_fast(g1, g2, g3, g4, ok, &doubt);
         int nd = mask_count(doubt);
+        if (tried && nd > few && fast == 1)
+            skip = SKIP;
         if (nd > few) /* many: the general vector solver */
             r = solve_lanes(g1, g2, g3, g4);
         memcpy(out + i, &r, sizeof r);
