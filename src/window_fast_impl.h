@@ -324,9 +324,24 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
 
     vd res = (vd)((vm)sel(root, xr, stop) ^ sg);
     res = sel(go_m, m, res);
-    /* A zero answer: its sign is the scalar's only where it is m itself
-     * and the lane was not mirrored. */
-    doubt = mor(doubt, mandn(mandn(flip, go_m), eq(res, zero)));
+    /* A zero answer: its sign is the scalar's where it is m itself and the
+     * lane was not mirrored, and where the walk stopped at Q's kink (not a
+     * root) and no other breakpoint is a zero: the answer is then that
+     * slope's own input bits, which the scalar returns too. (Another zero
+     * breakpoint may carry the other sign, which mirroring does not keep,
+     * and the scalar may stop at it; Q's slots 2 and 3 of a lane walking
+     * right with delta_b <= 0 are copies of the kink.) Otherwise the lane
+     * is doubted. */
+    wb_mask zbad = mandn(mandn(flip, go_m), eq(res, zero));
+    if (mask_any(zbad)) {
+        wb_mask copies = mand(go_r, mor(negb, zerb));
+        wb_mask other =
+            mor(mor(eq(P.q1, zero), eq(P.q2, zero)), mor(eq(P.q3, zero), eq(Q.q1, zero)));
+        other = mor(other, mandn(copies, mor(eq(Q.q2, zero), eq(Q.q3, zero))));
+        wb_mask kink_ok = mandn(mor(root, mor(go_m, other)), eq(stop, qk));
+        zbad = mandn(kink_ok, zbad);
+    }
+    doubt = mor(doubt, zbad);
     /* h2 == h3 == m: F'(m+) is a sum of two constants >= 0 and F'(m-) of
      * two <= 0 (the kinks' own constants), so the scalar answers m, for
      * any sides (no mirroring: h2 > h3 is false). */
