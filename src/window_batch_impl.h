@@ -534,183 +534,50 @@ static inline vd max_lanes(vd a, vd b)
  * once for the five windows that share each row. */
 enum { FRAME_G = 2, FRAME_CHUNK = 32 };
 
-static inline __attribute__((always_inline)) void frame_lanes(size_t nw, size_t d, const double *X,
-                                                              size_t ld, const double *du,
-                                                              double *E, double *hs, size_t stride,
-                                                              int *nb)
-{
-    enum { DMAX = L1S_FRAME_BATCH_DMAX, G = FRAME_G, CH = FRAME_CHUNK };
-    enum { ROWS = (CH + 4 + 2 * WB_LANES - 1) / WB_LANES * WB_LANES };
-    const size_t kmax = d < 4 ? d : 4;
-    /* Per row: the largest |coordinate| and a sum that is +0 when the row is
-     * finite, NaN otherwise. */
-    double rmax[ROWS], rbad[ROWS];
-    for (size_t c0 = 0; c0 < nw; c0 += CH) {
-        size_t cnt = nw - c0 < CH ? nw - c0 : CH, rows = cnt + 4;
-        for (size_t r = 0; r < rows; r += WB_LANES) {
-            size_t lanes = rows - r < WB_LANES ? rows - r : WB_LANES;
-            vd m = splat(0.0), bad = splat(0.0);
-            for (size_t c = 0; c < d; c++) {
-                vd x = load_lanes(X + c * ld + c0 + r, lanes, 0.0);
-                m = max_lanes(vabs(x), m);
-                bad = bad + (x - x);
-            }
-            memcpy(rmax + r, &m, sizeof m);
-            memcpy(rbad + r, &bad, sizeof bad);
-        }
-        for (size_t w00 = 0; w00 < cnt; w00 += G * WB_LANES) {
-            vd q[G][5][DMAX], wv[G][4][DMAX], e[G][4][DMAX];
-            vd noise[G], k[G];
-            wb_mask ok[G];
-            size_t lanes[G], w0[G];
-            for (int g = 0; g < G; g++) {
-                w0[g] = w00 + (size_t)g * WB_LANES; /* in the chunk */
-                lanes[g] = w0[g] >= cnt ? 0 : cnt - w0[g] < WB_LANES ? cnt - w0[g] : WB_LANES;
-            }
-            for (int g = 0; g < G; g++) {
-                vd vmax = load(rmax + w0[g]), bad = load(rbad + w0[g]);
-                for (size_t j = 1; j < 5; j++) {
-                    vmax = max_lanes(load(rmax + w0[g] + j), vmax);
-                    bad = bad + load(rbad + w0[g] + j);
-                }
-                noise[g] = 0x1p-42 * vmax;
-                ok[g] = eq(bad, splat(0.0));
-            }
-            for (size_t c = 0; c < d; c++)
-                for (int g = 0; g < G; g++) {
-                    const double *x = X + c * ld + c0 + w0[g];
-                    vd x0 = load_lanes(x, lanes[g], 0.0), x1 = load_lanes(x + 1, lanes[g], 0.0);
-                    vd x2 = load_lanes(x + 2, lanes[g], 0.0), x3 = load_lanes(x + 3, lanes[g], 0.0);
-                    vd x4 = load_lanes(x + 4, lanes[g], 0.0);
-                    q[g][0][c] = x0 - x2;
-                    q[g][1][c] = x1 - x2;
-                    q[g][3][c] = x3 - x2;
-                    q[g][4][c] = x4 - x2;
-                    wv[g][0][c] = x3 - x1;
-                    wv[g][1][c] = q[g][3][c] + q[g][1][c]; /* (v4 - v3) + (v2 - v3) */
-                    wv[g][2][c] = x4 - x0;
-                    wv[g][3][c] = q[g][4][c] + q[g][0][c];
-                }
-            /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
-            for (int g = 0; g < G; g++) {
-                vd big = splat(0.0);
-                for (int i = 0; i < 4; i++)
-                    for (size_t c = 0; c < d; c++)
-                        big = max_lanes(vabs(wv[g][i][c]), big);
-                wb_mask plain = mor(eq(big, splat(0.0)),
-                                    mand(le(big, splat(0x1p+500)), le(splat(0x1p-500), big)));
-                ok[g] = mand(ok[g], plain);
-                k[g] = splat(0.0);
-                for (size_t f = 0; f < 4; f++)
-                    for (size_t c = 0; c < DMAX; c++)
-                        e[g][f][c] = splat(0.0);
-            }
-            /* Slots some lane of the groups may hold: each step that some
-             * lane takes fills at most one more. */
-            size_t filled = 0;
-            for (int i = 0; i < 4; i++) {
-                vd n0[G], nr[G];
-                wb_mask take[G];
-                int any = 0;
-                for (int g = 0; g < G; g++) {
-                    take[g] = lt(k[g], splat((double)kmax));
-                    any |= mask_any(take[g]);
-                }
-                if (!any) /* every lane full */
-                    break;
-                any = 0;
-                for (int g = 0; g < G; g++) {
-                    n0[g] = wb_sqrt(dot_lanes(wv[g][i], wv[g][i], d));
-                    take[g] = mand(take[g], lt(noise[g], n0[g]));
-                    any |= mask_any(take[g]);
-                }
-                if (!any)
-                    continue;
-                for (int pass = 0; pass < 2; pass++)
-                    for (size_t j = 0; j < filled; j++)
-                        for (int g = 0; g < G; g++) {
-                            vd *r = wv[g][i];
-                            vd p = dot_lanes(r, e[g][j], d);
-                            for (size_t c = 0; c < d; c++)
-                                r[c] = r[c] - p * e[g][j][c];
-                        }
-                any = 0;
-                for (int g = 0; g < G; g++) {
-                    vd *r = wv[g][i];
-                    nr[g] = filled ? wb_sqrt(dot_lanes(r, r, d)) : n0[g];
-                    take[g] = mand(take[g], mand(lt(1e-12 * n0[g], nr[g]), lt(noise[g], nr[g])));
-                    any |= mask_any(take[g]);
-                }
-                if (!any)
-                    continue;
-                for (int g = 0; g < G; g++) {
-                    vd *r = wv[g][i];
-                    if (filled == 0) { /* every lane is empty: slot 0 */
-                        for (size_t c = 0; c < d; c++)
-                            e[g][0][c] = sel(take[g], r[c] / nr[g], e[g][0][c]);
-                    } else {
-                        vd t[DMAX];
-                        for (size_t c = 0; c < d; c++)
-                            t[c] = r[c] / nr[g];
-                        for (size_t f = 0; f <= filled && f < kmax; f++) {
-                            wb_mask into = mand(take[g], eq(k[g], splat((double)f)));
-                            for (size_t c = 0; c < d; c++)
-                                e[g][f][c] = sel(into, t[c], e[g][f][c]);
-                        }
-                    }
-                    k[g] = sel(take[g], k[g] + 1.0, k[g]);
-                }
-                filled += filled < kmax;
-            }
-            for (int g = 0; g < G; g++) {
-                if (!lanes[g])
-                    continue;
-                size_t w = c0 + w0[g];
-                vd duv[4];
-                for (int j = 0; j < 4; j++)
-                    duv[j] = load_lanes(du + w + (size_t)j, lanes[g], 1.0);
-                for (size_t f = 0; f < kmax; f++) {
-                    vd h[4];
-                    if (f < filled) {
-                        vd z[5];
-                        z[2] = splat(0.0);
-                        for (int j = 0; j < 5; j++)
-                            if (j != 2)
-                                z[j] = dot_lanes(q[g][j], e[g][f], d);
-                        for (int j = 0; j < 4; j++)
-                            h[j] = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
-                        for (size_t c = 0; c < d; c++)
-                            store_lanes(E + (f * d + c) * stride + w, e[g][f][c], lanes[g]);
-                    } else {
-                        for (int j = 0; j < 4; j++)
-                            h[j] = splat(0.0);
-                    }
-                    for (int j = 0; j < 4; j++)
-                        store_lanes(hs + (f * 4 + (size_t)j) * stride + w, h[j], lanes[g]);
-                }
-                vd nbv = sel(ok[g], k[g], splat(-1.0));
-                for (size_t l = 0; l < lanes[g]; l++)
-                    nb[w + l] = (int)nbv[l];
-            }
-        }
-    }
-}
+#define FRAME_DIM 2
+#define FRAME_STEP frame_step_2
+#define FRAME_LANES frame_lanes_2
+#include "window_frame_impl.h"
+#undef FRAME_DIM
+#undef FRAME_STEP
+#undef FRAME_LANES
+#define FRAME_DIM 3
+#define FRAME_STEP frame_step_3
+#define FRAME_LANES frame_lanes_3
+#include "window_frame_impl.h"
+#undef FRAME_DIM
+#undef FRAME_STEP
+#undef FRAME_LANES
+#define FRAME_DIM 4
+#define FRAME_STEP frame_step_4
+#define FRAME_LANES frame_lanes_4
+#include "window_frame_impl.h"
+#undef FRAME_DIM
+#undef FRAME_STEP
+#undef FRAME_LANES
+#define FRAME_DIM L1S_FRAME_BATCH_DMAX
+#define FRAME_STEP frame_step_n
+#define FRAME_LANES frame_lanes_n
+#include "window_frame_impl.h"
+#undef FRAME_DIM
+#undef FRAME_STEP
+#undef FRAME_LANES
 
 void WB_FRAME_FUNC(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
                    double *hs, size_t stride, int *nb)
 {
     switch (d) {
     case 2:
-        frame_lanes(nw, 2, X, ld, du, E, hs, stride, nb);
+        frame_lanes_2(nw, 2, X, ld, du, E, hs, stride, nb);
         break;
     case 3:
-        frame_lanes(nw, 3, X, ld, du, E, hs, stride, nb);
+        frame_lanes_3(nw, 3, X, ld, du, E, hs, stride, nb);
         break;
     case 4:
-        frame_lanes(nw, 4, X, ld, du, E, hs, stride, nb);
+        frame_lanes_4(nw, 4, X, ld, du, E, hs, stride, nb);
         break;
     default:
-        frame_lanes(nw, d, X, ld, du, E, hs, stride, nb);
+        frame_lanes_n(nw, d, X, ld, du, E, hs, stride, nb);
         break;
     }
 }

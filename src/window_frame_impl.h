@@ -1,0 +1,189 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
+/*
+ * The batched local frame's body (window_batch_impl.h), for at most
+ * FRAME_DIM coordinates: included once per array size, so that the arrays
+ * of d = 2, 3 and 4 are exactly d wide (the compiler keeps them in
+ * registers; arrays wider than the loops that use them stay in memory).
+ * The includer defines FRAME_DIM, FRAME_STEP and FRAME_LANES (the names).
+ */
+#ifndef FRAME_DIM
+#error "define FRAME_DIM, FRAME_STEP and FRAME_LANES before including window_frame_impl.h"
+#endif
+
+/* Step i of the Gram-Schmidt (vector i) for each group, given the slots
+ * some lane may hold (filled); returns them after the step. Inlined with a
+ * constant i, so that every array index is a constant. */
+static inline __attribute__((always_inline)) size_t FRAME_STEP(size_t i, size_t d, size_t filled,
+                                                               vd (*wv)[4][FRAME_DIM],
+                                                               vd (*e)[4][FRAME_DIM], vd *k,
+                                                               const vd *noise)
+{
+    enum { G = FRAME_G };
+    const size_t kmax = d < 4 ? d : 4;
+    vd n0[G], nr[G];
+    wb_mask take[G];
+    int any = 0;
+    for (int g = 0; g < G; g++) {
+        take[g] = lt(k[g], splat((double)kmax));
+        any |= i < kmax || mask_any(take[g]); /* before step kmax every lane has room */
+    }
+    if (!any) /* every lane full */
+        return filled;
+    any = 0;
+    for (int g = 0; g < G; g++) {
+        n0[g] = wb_sqrt(dot_lanes(wv[g][i], wv[g][i], d));
+        take[g] = mand(take[g], lt(noise[g], n0[g]));
+        any |= mask_any(take[g]);
+    }
+    if (!any)
+        return filled;
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t j = 0; j < i && j < kmax; j++)
+            if (j < filled)
+                for (int g = 0; g < G; g++) {
+                    vd *r = wv[g][i];
+                    vd p = dot_lanes(r, e[g][j], d);
+                    for (size_t c = 0; c < d; c++)
+                        r[c] = r[c] - p * e[g][j][c];
+                }
+    any = 0;
+    for (int g = 0; g < G; g++) {
+        vd *r = wv[g][i];
+        nr[g] = filled ? wb_sqrt(dot_lanes(r, r, d)) : n0[g];
+        take[g] = mand(take[g], mand(lt(1e-12 * n0[g], nr[g]), lt(noise[g], nr[g])));
+        any |= mask_any(take[g]);
+    }
+    if (!any)
+        return filled;
+    for (int g = 0; g < G; g++) {
+        vd *r = wv[g][i];
+        vd t[FRAME_DIM];
+        for (size_t c = 0; c < d; c++)
+            t[c] = r[c] / nr[g];
+        if (filled == 0) { /* every lane is empty: slot 0 */
+            for (size_t c = 0; c < d; c++)
+                e[g][0][c] = sel(take[g], t[c], e[g][0][c]);
+        } else {
+            for (size_t f = 0; f <= i && f < kmax; f++)
+                if (f <= filled) {
+                    wb_mask into = mand(take[g], eq(k[g], splat((double)f)));
+                    for (size_t c = 0; c < d; c++)
+                        e[g][f][c] = sel(into, t[c], e[g][f][c]);
+                }
+        }
+        k[g] = sel(take[g], k[g] + 1.0, k[g]);
+    }
+    return filled < kmax ? filled + 1 : filled;
+}
+
+static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t d, const double *X,
+                                                              size_t ld, const double *du,
+                                                              double *E, double *hs, size_t stride,
+                                                              int *nb)
+{
+    enum { DMAX = FRAME_DIM, G = FRAME_G, CH = FRAME_CHUNK };
+    enum { ROWS = (CH + 4 + 2 * WB_LANES - 1) / WB_LANES * WB_LANES };
+    const size_t kmax = d < 4 ? d : 4;
+    /* Per row: the largest |coordinate| and a sum that is +0 when the row is
+     * finite, NaN otherwise. */
+    double rmax[ROWS], rbad[ROWS];
+    for (size_t c0 = 0; c0 < nw; c0 += CH) {
+        size_t cnt = nw - c0 < CH ? nw - c0 : CH, rows = cnt + 4;
+        for (size_t r = 0; r < rows; r += WB_LANES) {
+            size_t lanes = rows - r < WB_LANES ? rows - r : WB_LANES;
+            vd m = splat(0.0), bad = splat(0.0);
+            for (size_t c = 0; c < d; c++) {
+                vd x = load_lanes(X + c * ld + c0 + r, lanes, 0.0);
+                m = max_lanes(vabs(x), m);
+                bad = bad + (x - x);
+            }
+            memcpy(rmax + r, &m, sizeof m);
+            memcpy(rbad + r, &bad, sizeof bad);
+        }
+        for (size_t w00 = 0; w00 < cnt; w00 += G * WB_LANES) {
+            vd q[G][5][DMAX], wv[G][4][DMAX], e[G][4][DMAX];
+            vd noise[G], k[G];
+            wb_mask ok[G];
+            size_t lanes[G], w0[G];
+            for (int g = 0; g < G; g++) {
+                w0[g] = w00 + (size_t)g * WB_LANES; /* in the chunk */
+                lanes[g] = w0[g] >= cnt ? 0 : cnt - w0[g] < WB_LANES ? cnt - w0[g] : WB_LANES;
+            }
+            for (int g = 0; g < G; g++) {
+                vd vmax = load(rmax + w0[g]), bad = load(rbad + w0[g]);
+                for (size_t j = 1; j < 5; j++) {
+                    vmax = max_lanes(load(rmax + w0[g] + j), vmax);
+                    bad = bad + load(rbad + w0[g] + j);
+                }
+                noise[g] = 0x1p-42 * vmax;
+                ok[g] = eq(bad, splat(0.0));
+            }
+            for (size_t c = 0; c < d; c++)
+                for (int g = 0; g < G; g++) {
+                    const double *x = X + c * ld + c0 + w0[g];
+                    vd x0 = load_lanes(x, lanes[g], 0.0), x1 = load_lanes(x + 1, lanes[g], 0.0);
+                    vd x2 = load_lanes(x + 2, lanes[g], 0.0), x3 = load_lanes(x + 3, lanes[g], 0.0);
+                    vd x4 = load_lanes(x + 4, lanes[g], 0.0);
+                    q[g][0][c] = x0 - x2;
+                    q[g][1][c] = x1 - x2;
+                    q[g][3][c] = x3 - x2;
+                    q[g][4][c] = x4 - x2;
+                    wv[g][0][c] = x3 - x1;
+                    wv[g][1][c] = q[g][3][c] + q[g][1][c]; /* (v4 - v3) + (v2 - v3) */
+                    wv[g][2][c] = x4 - x0;
+                    wv[g][3][c] = q[g][4][c] + q[g][0][c];
+                }
+            /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
+            for (int g = 0; g < G; g++) {
+                vd big = splat(0.0);
+                for (int i = 0; i < 4; i++)
+                    for (size_t c = 0; c < d; c++)
+                        big = max_lanes(vabs(wv[g][i][c]), big);
+                wb_mask plain = mor(eq(big, splat(0.0)),
+                                    mand(le(big, splat(0x1p+500)), le(splat(0x1p-500), big)));
+                ok[g] = mand(ok[g], plain);
+                k[g] = splat(0.0);
+                for (size_t f = 0; f < 4; f++)
+                    for (size_t c = 0; c < DMAX; c++)
+                        e[g][f][c] = splat(0.0);
+            }
+            /* Slots some lane of the groups may hold: each step that some
+             * lane takes fills at most one more. */
+            size_t filled = 0;
+            filled = FRAME_STEP(0, d, filled, wv, e, k, noise);
+            filled = FRAME_STEP(1, d, filled, wv, e, k, noise);
+            filled = FRAME_STEP(2, d, filled, wv, e, k, noise);
+            filled = FRAME_STEP(3, d, filled, wv, e, k, noise);
+            for (int g = 0; g < G; g++) {
+                if (!lanes[g])
+                    continue;
+                size_t w = c0 + w0[g];
+                vd duv[4];
+                for (int j = 0; j < 4; j++)
+                    duv[j] = load_lanes(du + w + (size_t)j, lanes[g], 1.0);
+                for (size_t f = 0; f < kmax; f++) {
+                    vd h[4];
+                    if (f < filled) {
+                        vd z[5];
+                        z[2] = splat(0.0);
+                        for (int j = 0; j < 5; j++)
+                            if (j != 2)
+                                z[j] = dot_lanes(q[g][j], e[g][f], d);
+                        for (int j = 0; j < 4; j++)
+                            h[j] = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
+                        for (size_t c = 0; c < d; c++)
+                            store_lanes(E + (f * d + c) * stride + w, e[g][f][c], lanes[g]);
+                    } else {
+                        for (int j = 0; j < 4; j++)
+                            h[j] = splat(0.0);
+                    }
+                    for (int j = 0; j < 4; j++)
+                        store_lanes(hs + (f * 4 + (size_t)j) * stride + w, h[j], lanes[g]);
+                }
+                vd nbv = sel(ok[g], k[g], splat(-1.0));
+                for (size_t l = 0; l < lanes[g]; l++)
+                    nb[w + l] = (int)nbv[l];
+            }
+        }
+    }
+}
