@@ -89,7 +89,10 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
     double rmax[ROWS], rbad[ROWS];
     for (size_t c0 = 0; c0 < nw; c0 += CH) {
         size_t cnt = nw - c0 < CH ? nw - c0 : CH, rows = cnt + 4;
-        for (size_t r = 0; r < rows; r += WB_LANES) {
+        for (size_t r0 = 0; r0 < rows; r0 += WB_LANES) {
+            /* The last vector overlaps the one before rather than load part
+             * of one (a short copy is a slow string move). */
+            size_t r = rows - r0 < WB_LANES && rows >= WB_LANES ? rows - WB_LANES : r0;
             size_t lanes = rows - r < WB_LANES ? rows - r : WB_LANES;
             vd m = splat(0.0), bad = splat(0.0);
             for (size_t c = 0; c < d; c++) {
