@@ -514,6 +514,16 @@ static inline vd dot_lanes(const vd *a, const vd *b, size_t d)
     return s;
 }
 
+/* The same sum of squares without the leading +0: a square is never -0, so
+ * 0 + a0 a0 = a0 a0 and the rest of the sum is the same. */
+static inline vd dot_sq(const vd *a, size_t d)
+{
+    vd s = a[0] * a[0];
+    for (size_t c = 1; c < d; c++)
+        s = s + a[c] * a[c];
+    return s;
+}
+
 /* a > b ? a : b, lane-wise (b where either is NaN): one instruction where
  * the path has it. */
 static inline vd max_lanes(vd a, vd b)

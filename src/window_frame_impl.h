@@ -11,12 +11,13 @@
 #endif
 
 /* Step i of the Gram-Schmidt (vector i) for each group, given the slots
- * some lane may hold (filled); returns them after the step. Inlined with a
- * constant i, so that every array index is a constant. */
-static inline __attribute__((always_inline)) size_t FRAME_STEP(size_t i, size_t d, size_t filled,
-                                                               vd (*wv)[4][FRAME_DIM],
-                                                               vd (*e)[4][FRAME_DIM], vd *k,
-                                                               const vd *noise)
+ * some lane may hold (filled); returns them after the step. *dense: every
+ * lane of every group has taken every vector so far (so each holds i), and
+ * still after this step. n0_in: the vectors' norms if known (step 0).
+ * Inlined with a constant i, so that every array index is a constant. */
+static inline __attribute__((always_inline)) size_t
+FRAME_STEP(size_t i, size_t d, size_t filled, vd (*wv)[4][FRAME_DIM], vd (*e)[4][FRAME_DIM], vd *k,
+           const vd *noise, const vd *n0_in, int *dense)
 {
     enum { G = FRAME_G };
     const size_t kmax = d < 4 ? d : 4;
@@ -27,16 +28,20 @@ static inline __attribute__((always_inline)) size_t FRAME_STEP(size_t i, size_t 
         take[g] = lt(k[g], splat((double)kmax));
         any |= i < kmax || mask_any(take[g]); /* before step kmax every lane has room */
     }
-    if (!any) /* every lane full */
+    if (!any) { /* every lane full */
+        *dense = 0;
         return filled;
+    }
     any = 0;
     for (int g = 0; g < G; g++) {
-        n0[g] = wb_sqrt(dot_lanes(wv[g][i], wv[g][i], d));
+        n0[g] = n0_in ? n0_in[g] : wb_sqrt(dot_sq(wv[g][i], d));
         take[g] = mand(take[g], lt(noise[g], n0[g]));
         any |= mask_any(take[g]);
     }
-    if (!any)
+    if (!any) {
+        *dense = 0;
         return filled;
+    }
     for (int pass = 0; pass < 2; pass++)
         for (size_t j = 0; j < i && j < kmax; j++)
             if (j < filled)
@@ -49,18 +54,24 @@ static inline __attribute__((always_inline)) size_t FRAME_STEP(size_t i, size_t 
     any = 0;
     for (int g = 0; g < G; g++) {
         vd *r = wv[g][i];
-        nr[g] = filled ? wb_sqrt(dot_lanes(r, r, d)) : n0[g];
+        nr[g] = filled ? wb_sqrt(dot_sq(r, d)) : n0[g];
         take[g] = mand(take[g], mand(lt(1e-12 * n0[g], nr[g]), lt(noise[g], nr[g])));
         any |= mask_any(take[g]);
     }
-    if (!any)
+    if (!any) {
+        *dense = 0;
         return filled;
+    }
+    int all = 1;
     for (int g = 0; g < G; g++) {
         vd *r = wv[g][i];
         vd t[FRAME_DIM];
         for (size_t c = 0; c < d; c++)
             t[c] = r[c] / nr[g];
-        if (filled == 0) { /* every lane is empty: slot 0 */
+        if (*dense) { /* every lane holds i vectors: only slot i */
+            for (size_t c = 0; c < d; c++)
+                e[g][i][c] = sel(take[g], t[c], e[g][i][c]);
+        } else if (filled == 0) { /* every lane is empty: slot 0 */
             for (size_t c = 0; c < d; c++)
                 e[g][0][c] = sel(take[g], t[c], e[g][0][c]);
         } else {
@@ -72,7 +83,9 @@ static inline __attribute__((always_inline)) size_t FRAME_STEP(size_t i, size_t 
                 }
         }
         k[g] = sel(take[g], k[g] + 1.0, k[g]);
+        all &= !mask_any(mandn(take[g], eq(k[g], k[g]))); /* no lane left out */
     }
+    *dense &= all;
     return filled < kmax ? filled + 1 : filled;
 }
 
@@ -105,7 +118,7 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
         }
         for (size_t w00 = 0; w00 < cnt; w00 += G * WB_LANES) {
             vd q[G][5][DMAX], wv[G][4][DMAX], e[G][4][DMAX];
-            vd noise[G], k[G];
+            vd noise[G], k[G], vmax[G], n00[G];
             wb_mask ok[G];
             size_t lanes[G], w0[G];
             for (int g = 0; g < G; g++) {
@@ -113,12 +126,13 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
                 lanes[g] = w0[g] >= cnt ? 0 : cnt - w0[g] < WB_LANES ? cnt - w0[g] : WB_LANES;
             }
             for (int g = 0; g < G; g++) {
-                vd vmax = load(rmax + w0[g]), bad = load(rbad + w0[g]);
+                vmax[g] = load(rmax + w0[g]);
+                vd bad = load(rbad + w0[g]);
                 for (size_t j = 1; j < 5; j++) {
-                    vmax = max_lanes(load(rmax + w0[g] + j), vmax);
+                    vmax[g] = max_lanes(load(rmax + w0[g] + j), vmax[g]);
                     bad = bad + load(rbad + w0[g] + j);
                 }
-                noise[g] = 0x1p-42 * vmax;
+                noise[g] = 0x1p-42 * vmax[g];
                 ok[g] = eq(bad, splat(0.0));
             }
             for (size_t c = 0; c < d; c++)
@@ -136,14 +150,23 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
                     wv[g][2][c] = x4 - x0;
                     wv[g][3][c] = q[g][4][c] + q[g][0][c];
                 }
-            /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]. */
+            /* The scalar code rescales when 0 < wmax outside [2^-500, 2^500]
+             * (wmax: the largest |coordinate| of the four vectors). Since
+             * |w| <= 4 vmax and the largest |coordinate| of w1 is at least
+             * |w1| / sqrt(8) > |w1| / 4, a lane with vmax <= 2^498 and
+             * |w1| >= 2^-498 is plain; only a group with other lanes takes
+             * wmax itself. */
             for (int g = 0; g < G; g++) {
-                vd big = splat(0.0);
-                for (int i = 0; i < 4; i++)
-                    for (size_t c = 0; c < d; c++)
-                        big = max_lanes(vabs(wv[g][i][c]), big);
-                wb_mask plain = mor(eq(big, splat(0.0)),
-                                    mand(le(big, splat(0x1p+500)), le(splat(0x1p-500), big)));
+                n00[g] = wb_sqrt(dot_sq(wv[g][0], d));
+                wb_mask plain = mand(le(vmax[g], splat(0x1p+498)), le(splat(0x1p-498), n00[g]));
+                if (mask_any(mandn(plain, eq(n00[g], n00[g])))) {
+                    vd big = splat(0.0);
+                    for (int i = 0; i < 4; i++)
+                        for (size_t c = 0; c < d; c++)
+                            big = max_lanes(vabs(wv[g][i][c]), big);
+                    plain = mor(eq(big, splat(0.0)),
+                                mand(le(big, splat(0x1p+500)), le(splat(0x1p-500), big)));
+                }
                 ok[g] = mand(ok[g], plain);
                 k[g] = splat(0.0);
                 for (size_t f = 0; f < 4; f++)
@@ -153,10 +176,11 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
             /* Slots some lane of the groups may hold: each step that some
              * lane takes fills at most one more. */
             size_t filled = 0;
-            filled = FRAME_STEP(0, d, filled, wv, e, k, noise);
-            filled = FRAME_STEP(1, d, filled, wv, e, k, noise);
-            filled = FRAME_STEP(2, d, filled, wv, e, k, noise);
-            filled = FRAME_STEP(3, d, filled, wv, e, k, noise);
+            int dense = 1;
+            filled = FRAME_STEP(0, d, filled, wv, e, k, noise, n00, &dense);
+            filled = FRAME_STEP(1, d, filled, wv, e, k, noise, NULL, &dense);
+            filled = FRAME_STEP(2, d, filled, wv, e, k, noise, NULL, &dense);
+            filled = FRAME_STEP(3, d, filled, wv, e, k, noise, NULL, &dense);
             for (int g = 0; g < G; g++) {
                 if (!lanes[g])
                     continue;
