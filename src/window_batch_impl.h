@@ -573,18 +573,32 @@ enum { FRAME_G = 32 / WB_LANES, FRAME_CHUNK = 32 };
 #undef FRAME_STEP
 #undef FRAME_LANES
 
+/* One function per d (each compiled on its own: in one function the four
+ * bodies' register allocation made d = 3 about 10 % slower). */
+#define FRAME_FIXED(name, body, dim)                                                               \
+    static __attribute__((noinline)) void name(size_t nw, const double *X, size_t ld,              \
+                                               const double *du, double *E, double *hs,            \
+                                               size_t stride, int *nb)                             \
+    {                                                                                              \
+        body(nw, dim, X, ld, du, E, hs, stride, nb);                                               \
+    }
+FRAME_FIXED(frame_d2, frame_lanes_2, 2)
+FRAME_FIXED(frame_d3, frame_lanes_3, 3)
+FRAME_FIXED(frame_d4, frame_lanes_4, 4)
+#undef FRAME_FIXED
+
 void WB_FRAME_FUNC(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
                    double *hs, size_t stride, int *nb)
 {
     switch (d) {
     case 2:
-        frame_lanes_2(nw, 2, X, ld, du, E, hs, stride, nb);
+        frame_d2(nw, X, ld, du, E, hs, stride, nb);
         break;
     case 3:
-        frame_lanes_3(nw, 3, X, ld, du, E, hs, stride, nb);
+        frame_d3(nw, X, ld, du, E, hs, stride, nb);
         break;
     case 4:
-        frame_lanes_4(nw, 4, X, ld, du, E, hs, stride, nb);
+        frame_d4(nw, X, ld, du, E, hs, stride, nb);
         break;
     default:
         frame_lanes_n(nw, d, X, ld, du, E, hs, stride, nb);
