@@ -542,7 +542,7 @@ static inline vd max_lanes(vd a, vd b)
  * overlap the other's; each group's arithmetic is the one-group code's, in
  * the same order. Windows per chunk: the rows' keys of a chunk are computed
  * once for the five windows that share each row. */
-enum { FRAME_G = 32 / WB_LANES, FRAME_CHUNK = 32 };
+enum { FRAME_G = 4, FRAME_CHUNK = 32 };
 
 #define FRAME_DIM 2
 #define FRAME_STEP frame_step_2
