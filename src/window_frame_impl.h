@@ -181,6 +181,43 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
             filled = FRAME_STEP(1, d, filled, wv, e, k, noise, NULL, &dense);
             filled = FRAME_STEP(2, d, filled, wv, e, k, noise, NULL, &dense);
             filled = FRAME_STEP(3, d, filled, wv, e, k, noise, NULL, &dense);
+            int full = 1;
+            for (int g = 0; g < G; g++)
+                full &= lanes[g] == WB_LANES;
+            if (full) {
+                /* Every group full (the usual case): the same arithmetic,
+                 * straight-line over the groups. */
+#pragma GCC unroll 4
+                for (size_t f = 0; f < kmax; f++)
+#pragma GCC unroll 8
+                    for (int g = 0; g < G; g++) {
+                        size_t w = c0 + w0[g];
+                        vd h[4];
+                        if (f < filled) {
+                            vd z[5];
+                            z[2] = splat(0.0);
+                            for (int j = 0; j < 5; j++)
+                                if (j != 2)
+                                    z[j] = dot_lanes(q[g][j], e[g][f], d);
+                            for (int j = 0; j < 4; j++)
+                                h[j] = (z[j + 1] - z[j]) / load(du + w + (size_t)j);
+                            for (size_t c = 0; c < d; c++)
+                                store_lanes(E + (f * d + c) * stride + w, e[g][f][c], WB_LANES);
+                        } else {
+                            for (int j = 0; j < 4; j++)
+                                h[j] = splat(0.0);
+                        }
+                        for (int j = 0; j < 4; j++)
+                            store_lanes(hs + (f * 4 + (size_t)j) * stride + w, h[j], WB_LANES);
+                    }
+#pragma GCC unroll 8
+                for (int g = 0; g < G; g++) {
+                    vd nbv = sel(ok[g], k[g], splat(-1.0));
+                    for (size_t l = 0; l < WB_LANES; l++)
+                        nb[c0 + w0[g] + l] = (int)nbv[l];
+                }
+                continue;
+            }
             for (int g = 0; g < G; g++) {
                 if (!lanes[g])
                     continue;
