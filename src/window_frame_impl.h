@@ -116,6 +116,10 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
             memcpy(rmax + r, &m, sizeof m);
             memcpy(rbad + r, &bad, sizeof bad);
         }
+        /* A short chunk's last group reads these in its unused lanes. */
+        if (cnt < CH)
+            for (size_t r = rows; r < ROWS; r++)
+                rmax[r] = rbad[r] = 0.0;
         for (size_t w00 = 0; w00 < cnt; w00 += G * WB_LANES) {
             vd q[G][5][DMAX], wv[G][4][DMAX], e[G][4][DMAX];
             vd noise[G], k[G], vmax[G], n00[G];
