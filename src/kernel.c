@@ -366,10 +366,11 @@ static void axes_interior(const l1s_seq *s, const double *in, double *out, size_
  * FRAME_BATCH_DMAX: each window's frame and slopes as solve_points computes
  * them, the middle derivatives of a batch of windows per frame vector in one
  * call, and the same rotation back (same order of the sums: same bits). */
-static void frame_interior(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi,
-                           double *work)
+static inline __attribute__((always_inline)) void frame_interior_d(const l1s_seq *s, size_t d,
+                                                                   const double *in, double *out,
+                                                                   size_t lo, size_t hi,
+                                                                   double *work)
 {
-    size_t d = s->d;
     /* E[(f d + c) FRAME_BATCH + w]: coordinate c of window w's vector f. */
     double E[FRAME_BATCH * 4 * FRAME_BATCH_DMAX], Ew[4 * FRAME_BATCH_DMAX];
     double hs[4][4][FRAME_BATCH], res[4][FRAME_BATCH], one[16];
@@ -419,6 +420,24 @@ static void frame_interior(const l1s_seq *s, const double *in, double *out, size
                 o[c] = acc;
             }
         }
+    }
+}
+
+/* frame_interior_d with d a constant for the usual d (its loops over
+ * coordinates unrolled). */
+static void frame_interior(const l1s_seq *s, const double *in, double *out, size_t lo, size_t hi,
+                           double *work)
+{
+    switch (s->d) {
+    case 2:
+        frame_interior_d(s, 2, in, out, lo, hi, work);
+        break;
+    case 3:
+        frame_interior_d(s, 3, in, out, lo, hi, work);
+        break;
+    default:
+        frame_interior_d(s, s->d, in, out, lo, hi, work);
+        break;
     }
 }
 
