@@ -213,6 +213,12 @@ static int frame_and_slopes(size_t m, size_t d, const double *du, const double *
     return nb;
 }
 
+int l1s_frame5_window(size_t d, const double du[4], const double *const v[5], double *E, double *hs,
+                      double *work)
+{
+    return frame_and_slopes(5, d, du, v, E, hs, work);
+}
+
 /*
  * The shared core: m points (2..5), writes the derivative at point k to
  * out[k] for every k with out[k] != NULL (mid_only: only out[m/2] is asked).

@@ -53,6 +53,17 @@ void l1s_kernel_window(size_t d, l1s_frame frame, const double du[4], const doub
 void l1s_kernel_short(size_t m, size_t d, l1s_frame frame, const double *du, const double *const *v,
                       double *const *out, double *work);
 
+/*
+ * The local frame of one five-point window in R^d (d >= 2) as the order step
+ * computes it (docs/method.md section 6): the nb frame vectors in E (nb x d)
+ * and the slopes of the window's values along frame vector f in
+ * hs[4 f + j], j = 0..3; returns nb. work: 9 d doubles. The batched frame
+ * (window_batch.h, l1s_frame5_batch) gives the same bits; the tests compare
+ * the two.
+ */
+int l1s_frame5_window(size_t d, const double du[4], const double *const v[5], double *E, double *hs,
+                      double *work);
+
 /* Row i of an open sequence of n >= 5 rows comes from the window that starts
  * at the returned row; *slot is -1 for its middle, else the ends[] slot of
  * l1s_kernel_window (0, 1: b1, b2 of the first window; 2, 3: b4, b5 of the

@@ -51,11 +51,12 @@ const char *l1s_simd_name(l1s_simd path);
  * L1S_FRAME_BATCH_DMAX, as the kernel's per-window code computes it (same
  * bits): X[c * ld + r] is coordinate c of row r (window w has rows w..w+4),
  * du[r] the step from row r to r + 1. Coordinate c of window w's frame
- * vector f goes to E[(f d + c) * stride + w], its slope j along vector f to
- * hs[(4 f + j) * stride + w] (f < min(d, 4); 0 for f >= nb), and nb[w] is
- * the frame's size,
- * or -1 where the window needs the per-window code (rescaling, non-finite
- * values). Returns 0 if the selected path has no batched frame (scalar).
+ * vector f < nb[w] goes to E[(f d + c) * stride + w], its slope j along
+ * vector f to hs[(4 f + j) * stride + w], and nb[w] is the frame's size, or
+ * -1 where the window needs the per-window code (rescaling, non-finite
+ * values). For nb[w] <= f < min(d, 4) the slopes are 0 (where du > 0) and E
+ * unspecified. Returns 0 if the selected path has no batched frame
+ * (scalar).
  */
 #define L1S_FRAME_BATCH_DMAX 8
 int l1s_frame5_batch(size_t nw, size_t d, const double *X, size_t ld, const double *du, double *E,
