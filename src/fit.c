@@ -86,10 +86,35 @@ typedef struct finite_scan {
     size_t count;
 } finite_scan;
 
+/* The scans below have no branch inside a chunk (so they vectorise with
+ * plain 64-bit integer operations): with e the exponent bits of a double,
+ * e + 2^52 reaches the sign bit exactly when e is all ones (an infinity or
+ * a NaN). */
+#define SCAN_EXP 0x7ff0000000000000u
+#define SCAN_ULP 0x0010000000000000u
+
+static uint64_t scan_bits(double x)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+/* 1 if v[lo..hi) holds an infinity or a NaN; the caller finds the index. */
+static int any_not_finite(const double *v, size_t lo, size_t hi)
+{
+    uint64_t acc = 0;
+    for (size_t i = lo; i < hi; i++)
+        acc |= (scan_bits(v[i]) & SCAN_EXP) + SCAN_ULP;
+    return (acc >> 63) != 0;
+}
+
 static size_t finite_chunk(size_t c, void *ctx)
 {
     const finite_scan *f = ctx;
     size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < f->count ? lo + PREP_CHUNK : f->count;
+    if (!any_not_finite(f->v, lo, hi))
+        return f->count;
     for (size_t i = lo; i < hi; i++)
         if (!isfinite(f->v[i]))
             return i;
@@ -158,15 +183,49 @@ static l1s_status check_common(size_t n, size_t d, const double *values, const l
     return L1S_OK;
 }
 
-static l1s_status check_params(size_t n, const double *u, l1s_report *r)
+/* The caller's parameters (or abscissae) u: finite and increasing. Over
+ * the team in chunks; a chunk tests all its rows without a branch and only
+ * a chunk with a fault is walked row by row, which gives the serial loop's
+ * first fault (row i: not finite before not increasing). The event is
+ * 2 i + kind, kind 0 not finite, 1 not increasing; 2 n for none. */
+typedef struct param_scan {
+    const double *u;
+    size_t n;
+} param_scan;
+
+static size_t param_chunk(size_t c, void *ctx)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (!isfinite(u[i]))
-            return l1s_fail(r, L1S_ERR_NOT_FINITE, i, 0);
-        if (i > 0 && !(u[i] > u[i - 1]))
-            return l1s_fail(r, L1S_ERR_NOT_INCREASING, i, 0);
+    const param_scan *ps = ctx;
+    const double *u = ps->u;
+    size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < ps->n ? lo + PREP_CHUNK : ps->n;
+    /* Each t = u[i] - u[i-1] (i >= 1) is positive and finite where the
+     * rows are finite and increasing (no step of increasing doubles rounds
+     * to 0); t <= 0 sets the sign bit of t's bits (t < 0, -0) or of the
+     * bits minus 1 (+0), a non-finite t that of its exponent plus 2^52. A flag from an overflowing
+     * step of finite rows only sends the chunk to the row-by-row walk. */
+    uint64_t acc = lo == 0 ? (scan_bits(u[0]) & SCAN_EXP) + SCAN_ULP : 0;
+    for (size_t i = lo > 0 ? lo : 1; i < hi; i++) {
+        uint64_t t = scan_bits(u[i] - u[i - 1]);
+        acc |= t | (t - 1) | ((t & SCAN_EXP) + SCAN_ULP);
     }
-    return L1S_OK;
+    if (!(acc >> 63))
+        return 2 * ps->n;
+    for (size_t i = lo; i < hi; i++) {
+        if (!isfinite(u[i]))
+            return 2 * i;
+        if (i > 0 && !(u[i] > u[i - 1]))
+            return 2 * i + 1;
+    }
+    return 2 * ps->n;
+}
+
+static l1s_status check_params(size_t n, const double *u, int team, l1s_report *r)
+{
+    param_scan ps = {u, n};
+    size_t e = l1s_team_first((n + PREP_CHUNK - 1) / PREP_CHUNK, team, param_chunk, &ps, 2 * n);
+    if (e == 2 * n)
+        return L1S_OK;
+    return l1s_fail(r, e % 2 ? L1S_ERR_NOT_INCREASING : L1S_ERR_NOT_FINITE, e / 2, 0);
 }
 
 static l1s_status prepare_functional(size_t n, size_t m, const double *x, const double *y,
@@ -177,7 +236,7 @@ static l1s_status prepare_functional(size_t n, size_t m, const double *x, const 
         return st;
     if (!x)
         return l1s_fail(r, L1S_ERR_NULL, 0, 0);
-    if ((st = check_params(n, x, r)) != L1S_OK)
+    if ((st = check_params(n, x, prep_team(p, n), r)) != L1S_OK)
         return st;
     size_t knots = n;
     if (p->opt.closed) {
@@ -218,7 +277,7 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     l1s_status st = check_common(n, d, points, options, r, p);
     if (st != L1S_OK)
         return st;
-    if (u && (st = check_params(n, u, r)) != L1S_OK)
+    if (u && (st = check_params(n, u, prep_team(p, n), r)) != L1S_OK)
         return st;
     size_t m = n;
     const double *pts = points;
@@ -465,30 +524,57 @@ l1s_status l1s_kept_rows(size_t n, size_t d, const double *points, const l1s_opt
     return L1S_OK;
 }
 
+/* D^0 of the knots into the output's first block, over the team. */
+typedef struct copy_scan {
+    double *dst;
+    const double *src;
+    size_t count;
+} copy_scan;
+
+static size_t copy_chunk(size_t c, void *ctx)
+{
+    const copy_scan *s = ctx;
+    size_t lo = c * PREP_CHUNK, hi = lo + PREP_CHUNK < s->count ? lo + PREP_CHUNK : s->count;
+    memcpy(s->dst + lo, s->src + lo, (hi - lo) * sizeof(double));
+    return s->count;
+}
+
 l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *values,
                            const double *params, const l1s_options *options, l1s_method_fn method,
-                           void *ctx, l1s_report *report, l1s_hermite_data *out)
+                           void *ctx, l1s_report *report, void *(*alloc)(size_t),
+                           l1s_hermite_data *out)
 {
     prep p;
     l1s_report_init(report);
     if (!out)
         return l1s_fail(report, L1S_ERR_NULL, 0, 0);
     memset(out, 0, sizeof *out);
+    /* The knots' parameters go where the curve keeps them (alloc, room for
+     * its end): a curve's preparation writes them there. Without that
+     * memory the preparation allocates its own and they are copied. */
+    double *ub = !functional && n >= 2 && n < SIZE_MAX / sizeof(double) - 1
+                     ? alloc((n + 1) * sizeof(double))
+                     : NULL;
     l1s_status st = functional ? prepare_functional(n, d, params, values, options, report, &p)
-                               : prepare_curve(n, d, values, params, options, report, NULL, &p);
+                               : prepare_curve(n, d, values, params, options, report, ub, &p);
     if (st != L1S_OK) {
+        free(ub);
         prep_free(&p);
         return st;
     }
     size_t m = p.seq.n, k1 = (size_t)p.opt.order + 1;
-    /* m >= 2 knots after a successful preparation. */
-    double *u = malloc((m ? m : 1) * sizeof(double));
-    double *D = malloc((m ? k1 * m * d : 1) * sizeof(double));
+    /* m >= 2 knots after a successful preparation (ub: m <= n). */
+    double *u = ub ? ub : alloc((m + 1) * sizeof(double));
+    if (u && !ub)
+        memcpy(u, p.u, m * sizeof(double));
+    /* The engine and the team write the output: each faults in its part. */
+    double *D = alloc(m ? k1 * m * d * sizeof(double) : 1);
     if (!u || !D) {
         st = l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
     } else {
-        memcpy(u, p.u, m * sizeof(double));
-        memcpy(D, p.pts, m * d * sizeof(double));
+        copy_scan cs = {D, p.pts, m * d};
+        int team = prep_team(&p, m);
+        (void)l1s_team_first((m * d + PREP_CHUNK - 1) / PREP_CHUNK, team, copy_chunk, &cs, m * d);
         st = run_engine(&p, method, ctx, D + m * d, report);
     }
     if (st == L1S_OK) {

@@ -111,6 +111,18 @@ static inline vd sel(vm m, vd a, vd b)
 #endif
 #endif
 
+static inline int mask_count(wb_mask m)
+{
+#ifdef WB_NATIVE_MASKS
+    return __builtin_popcount((unsigned)m);
+#else
+    int c = 0;
+    for (int k = 0; k < WB_LANES; k++)
+        c += mask_lane(m, k);
+    return c;
+#endif
+}
+
 static inline vd vabs(vd a)
 {
     vm sign = (vm)splat(-0.0);
@@ -461,6 +473,8 @@ static vd solve_lanes(vd h1, vd h2, vd h3, vd h4)
     return solve_sides(&a, &b, m, 1);
 }
 
+#include "window_fast_impl.h"
+
 void WB_SLOPES_FUNC(size_t n, const double *z, const double *du, double *h)
 {
     size_t j = 0;
@@ -476,11 +490,26 @@ void WB_FUNC(size_t n, const double *h1, const double *h2, const double *h3, con
              double *out)
 {
     size_t i = 0;
+    const int fast = l1s_window_fast;
+    /* Doubted lanes of a vector up to `few` go to the scalar solver one by
+     * one, more to the general vector solver (2: always one by one, so that
+     * tests see every lane the fast path decides). */
+    const int few = fast == 2 ? WB_LANES : WB_LANES / 4;
+    const vd zero_v = splat(0.0);
     for (; i + WB_LANES <= n; i += WB_LANES) {
         vd g1 = load(h1 + i), g2 = load(h2 + i), g3 = load(h3 + i), g4 = load(h4 + i);
-        vd r = solve_lanes(g1, g2, g3, g4);
+        wb_mask ok = plain_lanes(g1, g2, g3, g4), doubt = ok;
+        vd r = zero_v;
+        if (fast)
+            r = solve_fast(g1, g2, g3, g4, ok, &doubt);
+        int nd = mask_count(doubt);
+        if (nd > few) /* many: the general vector solver */
+            r = solve_lanes(g1, g2, g3, g4);
         memcpy(out + i, &r, sizeof r);
-        wb_mask ok = plain_lanes(g1, g2, g3, g4);
+        if (nd && nd <= few) /* few: the scalar solver */
+            for (int k = 0; k < WB_LANES; k++)
+                if (mask_lane(doubt, k))
+                    out[i + k] = l1s_window_b3(h1[i + k], h2[i + k], h3[i + k], h4[i + k]);
         if (mask_any(mandn(ok, eq(splat(0.0), splat(0.0))))) /* some lane not ok */
             for (int k = 0; k < WB_LANES; k++)
                 if (!mask_lane(ok, k))
