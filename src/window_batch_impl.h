@@ -307,9 +307,14 @@ static inline wb_mask plain_lanes(vd h1, vd h2, vd h3, vd h4)
     vd a1 = vabs(h1), a2 = vabs(h2), a3 = vabs(h3), a4 = vabs(h4);
     vd big = splat(0x1p+500);
     wb_mask fin = mand(mand(le(a1, big), le(a2, big)), mand(le(a3, big), le(a4, big)));
+#ifdef WB_MAX
+    /* (a NaN drops out of the maximum; fin has failed such a lane) */
+    vd mx = WB_MAX(WB_MAX(a1, a2), WB_MAX(a3, a4));
+#else
     vd mx = sel(lt(a1, a2), a2, a1);
     mx = sel(lt(mx, a3), a3, mx);
     mx = sel(lt(mx, a4), a4, mx);
+#endif
     return mand(fin, mor(le(splat(0x1p-500), mx), eq(mx, splat(0.0))));
 }
 
