@@ -149,55 +149,74 @@ static void geom_setup(seg_geom *sg, const l1s_curve *cv, size_t seg, double tol
     }
 }
 
-/* Nodes per call of the vectorisable speed loop. */
-#define SPEED_LANES 16
+/* Nodes per call of the vectorised speed loop, and per geom_speed call
+ * (four Gauss-Kronrod panels and a spare). */
+#define SPEED_LANES 32
+#define GEOM_MAX_NODES 64
 
-/* The body over L lanes (L >= count; the lanes past count compute a dummy
- * node): a short call (the Newton steps ask for one or two speeds) does not
- * pay for sixteen. */
+/* Four lanes in GCC's (and Clang's) vector extension: element-wise IEEE
+ * operations, so each lane computes exactly what a scalar loop would, in
+ * the same order (no contraction, -ffp-contract=off). One ymm a vector in
+ * the AVX2 and AVX-512 clones, two xmm in the default one. */
+typedef double speed_vec __attribute__((vector_size(4 * sizeof(double))));
+#define SPEED_VEC 4
+
+/* The body over nv vectors of four lanes (4 nv >= count; the lanes past
+ * count compute a dummy node). nv is a constant at every call, so the
+ * accumulators stay in registers, and the vectors are innermost: their
+ * Horner chains are independent and overlap in the pipeline. A short call
+ * (the Newton steps ask for one or two speeds) does not pay for more. */
 static inline __attribute__((always_inline)) void
-quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int low, const int L)
+quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int low, const int nv)
 {
     int m = sg->m;
     size_t d = sg->d;
-    double t[SPEED_LANES], b[SPEED_LANES], pw[SPEED_LANES], sum[SPEED_LANES], acc[SPEED_LANES];
-    for (int k = 0; k < L; k++) {
-        double x = k < count ? s[k] : 0.25;
-        double base = low ? 1.0 - x : x;
-        t[k] = (low ? x : 1.0 - x) / base;
-        b[k] = base;
-        pw[k] = 1.0;
-        sum[k] = 0.0;
-    }
-    for (int e = m; e; e >>= 1) {
-        if (e & 1)
-            for (int k = 0; k < L; k++)
-                pw[k] *= b[k];
-        for (int k = 0; k < L; k++)
-            b[k] *= b[k];
+    const speed_vec one = {1.0, 1.0, 1.0, 1.0};
+    speed_vec t[SPEED_LANES / SPEED_VEC], pw[SPEED_LANES / SPEED_VEC], sum[SPEED_LANES / SPEED_VEC];
+    for (int q = 0; q < nv; q++) {
+        double xs[SPEED_VEC];
+        for (int k = 0; k < SPEED_VEC; k++)
+            xs[k] = q * SPEED_VEC + k < count ? s[q * SPEED_VEC + k] : 0.25;
+        speed_vec x;
+        memcpy(&x, xs, sizeof x);
+        speed_vec b = low ? one - x : x, p = one;
+        t[q] = (low ? x : one - x) / b;
+        for (int e = m; e; e >>= 1) {
+            if (e & 1)
+                p *= b;
+            b *= b;
+        }
+        pw[q] = p;
+        sum[q] = one - one;
     }
     for (size_t c = 0; c < d; c++) {
         const double *g = sg->g + c * (size_t)(m + 1);
+        speed_vec acc[SPEED_LANES / SPEED_VEC] = {0};
         if (low) {
-            for (int k = 0; k < L; k++)
-                acc[k] = g[m];
+            for (int q = 0; q < nv; q++)
+                acc[q] = one * g[m];
             for (int i = m - 1; i >= 0; i--)
-                for (int k = 0; k < L; k++)
-                    acc[k] = acc[k] * t[k] + g[i];
+                for (int q = 0; q < nv; q++)
+                    acc[q] = acc[q] * t[q] + g[i];
         } else {
-            for (int k = 0; k < L; k++)
-                acc[k] = g[0];
+            for (int q = 0; q < nv; q++)
+                acc[q] = one * g[0];
             for (int i = 1; i <= m; i++)
-                for (int k = 0; k < L; k++)
-                    acc[k] = acc[k] * t[k] + g[i];
+                for (int q = 0; q < nv; q++)
+                    acc[q] = acc[q] * t[q] + g[i];
         }
-        for (int k = 0; k < L; k++)
-            sum[k] += acc[k] * acc[k];
+        for (int q = 0; q < nv; q++)
+            sum[q] += acc[q] * acc[q];
     }
-    for (int k = 0; k < L; k++)
-        sum[k] = pw[k] * sqrt(sum[k]);
+    double out[SPEED_LANES], p[SPEED_LANES];
+    for (int q = 0; q < nv; q++) {
+        memcpy(out + q * SPEED_VEC, &sum[q], sizeof sum[q]);
+        memcpy(p + q * SPEED_VEC, &pw[q], sizeof pw[q]);
+    }
+    for (int k = 0; k < nv * SPEED_VEC; k++)
+        out[k] = p[k] * sqrt(out[k]);
     for (int k = 0; k < count; k++)
-        v[k] = sum[k]; // NOLINT(clang-analyzer-core.uninitialized.Assign): count <= L, all set
+        v[k] = out[k];
 }
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__) &&         \
@@ -216,20 +235,30 @@ quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int 
  * The speed (times 2^-e) of a GEOM_QUAD segment at count <= SPEED_LANES
  * local variables s, all <= 1/2 (low) or all > 1/2: Horner in t = s / (1 -
  * s) on the coefficients from the top, or in (1 - s) / s from the bottom,
- * times (1 - s)^m or s^m. Written lane by lane over fixed-size arrays so
- * that the compiler vectorises it; every lane is computed alone (no
- * reduction across lanes), so the bits do not depend on the grouping.
+ * times (1 - s)^m or s^m. Every lane is computed alone (no reduction
+ * across lanes), so the bits do not depend on the grouping.
  */
 SPEED_CLONES
 static void quad_speed(const seg_geom *sg, int count, const double *s, double *v, int low)
 {
     if (count <= 4)
+        quad_speed_lanes(sg, count, s, v, low, 1);
+    else if (count <= 8)
+        quad_speed_lanes(sg, count, s, v, low, 2);
+    else if (count <= 16)
         quad_speed_lanes(sg, count, s, v, low, 4);
     else
-        quad_speed_lanes(sg, count, s, v, low, SPEED_LANES);
+        quad_speed_lanes(sg, count, s, v, low, 8);
 }
 
-/* The speed (times 2^-e) at count <= SPEED_LANES local variables s. */
+/* quad_speed on any count, in calls of at most SPEED_LANES. */
+static void quad_speed_all(const seg_geom *sg, int count, const double *s, double *v, int low)
+{
+    for (int k = 0; k < count; k += SPEED_LANES)
+        quad_speed(sg, count - k < SPEED_LANES ? count - k : SPEED_LANES, s + k, v + k, low);
+}
+
+/* The speed (times 2^-e) at count <= GEOM_MAX_NODES local variables s. */
 static void geom_speed(const seg_geom *sg, int count, const double *s, double *v)
 {
     int m = sg->m;
@@ -253,12 +282,12 @@ static void geom_speed(const seg_geom *sg, int count, const double *s, double *v
     for (int k = 0; k < count; k++)
         nlow += s[k] <= 0.5;
     if (nlow == count || nlow == 0) {
-        quad_speed(sg, count, s, v, nlow == count);
+        quad_speed_all(sg, count, s, v, nlow == count);
         return;
     }
-    /* A panel across the middle: each side on its own. */
-    double sl[SPEED_LANES], sh[SPEED_LANES], vl[SPEED_LANES], vh[SPEED_LANES];
-    int il[SPEED_LANES], ih[SPEED_LANES], nl = 0, nh = 0;
+    /* Nodes on both sides of the middle: each side on its own. */
+    double sl[GEOM_MAX_NODES], sh[GEOM_MAX_NODES], vl[GEOM_MAX_NODES], vh[GEOM_MAX_NODES];
+    int il[GEOM_MAX_NODES], ih[GEOM_MAX_NODES], nl = 0, nh = 0;
     for (int k = 0; k < count; k++) {
         if (s[k] <= 0.5) {
             il[nl] = k;
@@ -268,47 +297,61 @@ static void geom_speed(const seg_geom *sg, int count, const double *s, double *v
             sh[nh++] = s[k];
         }
     }
-    quad_speed(sg, nl, sl, vl, 1);
-    quad_speed(sg, nh, sh, vh, 0);
+    quad_speed_all(sg, nl, sl, vl, 1);
+    quad_speed_all(sg, nh, sh, vh, 0);
     for (int k = 0; k < nl; k++)
         v[il[k]] = vl[k];
     for (int k = 0; k < nh; k++)
         v[ih[k]] = vh[k];
 }
 
-/* One (7, 15) panel on [a, b]: the Kronrod value and its error estimate,
- * QUADPACK's: with R the Kronrod integral of |f - mean|, the estimate is
- * R min(1, (200 |K15 - G7| / R)^1.5), the 1.5 power expressing that the
- * 15-point value is much better than the 7-point one it is compared with
- * wherever f is smooth on the panel. */
-static void gk15(const seg_geom *sg, double a, double b, double *kron, double *err)
+/* np <= 4 (7, 15) panels [a[p], b[p]], their speeds in one geom_speed
+ * call (with nx <= 1 extra node x, whose speed goes to *vx): each panel's
+ * Kronrod value and error estimate, QUADPACK's: with R the Kronrod
+ * integral of |f - mean|, the estimate is R min(1, (200 |K15 - G7| /
+ * R)^1.5), the 1.5 power expressing that the 15-point value is much
+ * better than the 7-point one it is compared with wherever f is smooth on
+ * the panel. Each panel's figures are those of a call on it alone. */
+static void gk15_multi(const seg_geom *sg, int np, const double *a, const double *b, double *kron,
+                       double *err, int nx, double x, double *vx)
 {
-    double c = 0.5 * (a + b), hw = 0.5 * (b - a);
-    double s[15], f[15];
-    for (int k = 0; k < 7; k++) {
-        s[2 * k] = c - hw * xgk[k];
-        s[2 * k + 1] = c + hw * xgk[k];
+    double s[GEOM_MAX_NODES], f[GEOM_MAX_NODES];
+    for (int p = 0; p < np; p++) {
+        double c = 0.5 * (a[p] + b[p]), hw = 0.5 * (b[p] - a[p]);
+        double *sp = s + 15 * p;
+        for (int k = 0; k < 7; k++) {
+            sp[2 * k] = c - hw * xgk[k];
+            sp[2 * k + 1] = c + hw * xgk[k];
+        }
+        sp[14] = c;
     }
-    s[14] = c;
-    geom_speed(sg, 15, s, f);
-    double rk = wgk[7] * f[14], rg = wg[3] * f[14];
-    for (int k = 0; k < 7; k++) {
-        double pair = f[2 * k] + f[2 * k + 1];
-        rk += wgk[k] * pair;
-        if (k % 2 == 1)
-            rg += wg[k / 2] * pair;
+    if (nx)
+        s[15 * np] = x;
+    geom_speed(sg, 15 * np + nx, s, f);
+    if (nx)
+        *vx = f[15 * np];
+    for (int p = 0; p < np; p++) {
+        const double *fp = f + 15 * p;
+        double hw = 0.5 * (b[p] - a[p]);
+        double rk = wgk[7] * fp[14], rg = wg[3] * fp[14];
+        for (int k = 0; k < 7; k++) {
+            double pair = fp[2 * k] + fp[2 * k + 1];
+            rk += wgk[k] * pair;
+            if (k % 2 == 1)
+                rg += wg[k / 2] * pair;
+        }
+        double mean = 0.5 * rk, asc = wgk[7] * fabs(fp[14] - mean);
+        for (int k = 0; k < 7; k++)
+            asc += wgk[k] * (fabs(fp[2 * k] - mean) + fabs(fp[2 * k + 1] - mean));
+        asc *= hw;
+        double e = fabs(rk - rg) * hw;
+        if (asc != 0.0 && e != 0.0) {
+            double r = 200.0 * e / asc;
+            e = r < 1.0 ? asc * (r * sqrt(r)) : asc;
+        }
+        kron[p] = rk * hw;
+        err[p] = e;
     }
-    double mean = 0.5 * rk, asc = wgk[7] * fabs(f[14] - mean);
-    for (int k = 0; k < 7; k++)
-        asc += wgk[k] * (fabs(f[2 * k] - mean) + fabs(f[2 * k + 1] - mean));
-    asc *= hw;
-    double e = fabs(rk - rg) * hw;
-    if (asc != 0.0 && e != 0.0) {
-        double r = 200.0 * e / asc;
-        e = r < 1.0 ? asc * (r * sqrt(r)) : asc;
-    }
-    *kron = rk * hw;
-    *err = e;
 }
 
 static double gk_adapt(const seg_geom *sg, double a, double b, double kron, double err,
@@ -318,11 +361,10 @@ static double gk_adapt(const seg_geom *sg, double a, double b, double kron, doub
     if (err <= tol_unit * (b - a) || depth >= GK_MAX_DEPTH || *budget <= 0 || !(mid > a && mid < b))
         return kron;
     --*budget;
-    double k1, e1, k2, e2;
-    gk15(sg, a, mid, &k1, &e1);
-    gk15(sg, mid, b, &k2, &e2);
-    return gk_adapt(sg, a, mid, k1, e1, tol_unit, depth + 1, budget) +
-           gk_adapt(sg, mid, b, k2, e2, tol_unit, depth + 1, budget);
+    double pa[2] = {a, mid}, pb[2] = {mid, b}, k[2], e[2];
+    gk15_multi(sg, 2, pa, pb, k, e, 0, 0.0, NULL);
+    return gk_adapt(sg, a, mid, k[0], e[0], tol_unit, depth + 1, budget) +
+           gk_adapt(sg, mid, b, k[1], e[1], tol_unit, depth + 1, budget);
 }
 
 /* The line case: p(s) - b_0 in the row's units. */
@@ -465,18 +507,29 @@ static double line_length(const seg_geom *sg, double a, double b)
 }
 
 /* Length (times 2^-e) over [a, b] of [0, 1]. tol_abs > 0: that absolute
- * tolerance (times 2^-e); else sg->tol relative to the piece's length. */
-static double geom_length(const seg_geom *sg, double a, double b, double tol_abs)
+ * tolerance (times 2^-e); else sg->tol relative to the piece's length.
+ * nx = 1: also the speed at x, into *vx (with the panel's nodes where
+ * there is a panel). */
+static double geom_length_x(const seg_geom *sg, double a, double b, double tol_abs, int nx,
+                            double x, double *vx)
 {
+    if (sg->kind == GEOM_QUAD && b > a) {
+        double kron, err;
+        gk15_multi(sg, 1, &a, &b, &kron, &err, nx, x, vx);
+        double tol = tol_abs > 0.0 ? tol_abs : sg->tol * fabs(kron);
+        long budget = GK_BUDGET;
+        return gk_adapt(sg, a, b, kron, err, tol / (b - a), 0, &budget);
+    }
+    if (nx)
+        geom_speed(sg, 1, &x, vx);
     if (!(b > a) || sg->kind == GEOM_POINT)
         return 0.0;
-    if (sg->kind == GEOM_LINE)
-        return line_length(sg, a, b);
-    double kron, err;
-    gk15(sg, a, b, &kron, &err);
-    double tol = tol_abs > 0.0 ? tol_abs : sg->tol * fabs(kron);
-    long budget = GK_BUDGET;
-    return gk_adapt(sg, a, b, kron, err, tol / (b - a), 0, &budget);
+    return line_length(sg, a, b);
+}
+
+static double geom_length(const seg_geom *sg, double a, double b, double tol_abs)
+{
+    return geom_length_x(sg, a, b, tol_abs, 0, 0.0, NULL);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -525,11 +578,11 @@ static double full_length(const l1s_curve *cv, size_t seg, double *scratch, doub
         for (int j = 0; j < 4; j++)
             q[j] = line_length(&sg, 0.25 * j, 0.25 * (j + 1));
     } else if (sg.kind == GEOM_QUAD) {
+        static const double qa[4] = {0.0, 0.25, 0.5, 0.75}, qb[4] = {0.25, 0.5, 0.75, 1.0};
         double kron[4], err[4], est = 0.0;
-        for (int j = 0; j < 4; j++) {
-            gk15(&sg, 0.25 * j, 0.25 * (j + 1), &kron[j], &err[j]);
+        gk15_multi(&sg, 4, qa, qb, kron, err, 0, 0.0, NULL);
+        for (int j = 0; j < 4; j++)
             est += kron[j];
-        }
         double tol_unit = sg.tol * fabs(est);
         for (int j = 0; j < 4; j++) {
             long budget = GK_BUDGET;
@@ -817,11 +870,13 @@ static double solve_in_segment(const l1s_curve *cv, size_t seg, double goal, dou
         s = lo + 0.25 * x;
         s = s < lo ? lo : s > hi ? hi : s;
     }
-    double f;
+    /* The speed at each iterate comes with the nodes of the panel that
+     * reaches it (one vector call instead of two). */
+    double f, vs;
     if (s - lo <= hi - s)
-        f = fq[j] + geom_length(&sg, lo, s, tol_int);
+        f = fq[j] + geom_length_x(&sg, lo, s, tol_int, 1, s, &vs);
     else
-        f = fq[j + 1] - geom_length(&sg, s, hi, tol_int);
+        f = fq[j + 1] - geom_length_x(&sg, s, hi, tol_int, 1, s, &vs);
     for (int it = 0; it < 100; it++) {
         double r = f - g;
         if (fabs(r) <= tol)
@@ -832,12 +887,12 @@ static double solve_in_segment(const l1s_curve *cv, size_t seg, double goal, dou
             hi = s;
         if (!(hi - lo > 4.0 * DBL_EPSILON))
             break;
-        double v;
-        geom_speed(&sg, 1, &s, &v);
+        double v = vs;
         double sn = v > 0.0 ? s - r / v : 0.5 * (lo + hi);
         if (!(sn > lo && sn < hi))
             sn = 0.5 * (lo + hi);
-        f += sn > s ? geom_length(&sg, s, sn, tol_int) : -geom_length(&sg, sn, s, tol_int);
+        f += sn > s ? geom_length_x(&sg, s, sn, tol_int, 1, sn, &vs)
+                    : -geom_length_x(&sg, sn, s, tol_int, 1, sn, &vs);
         s = sn;
     }
     return s;
