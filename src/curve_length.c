@@ -174,11 +174,18 @@ quad_speed_lanes(const seg_geom *sg, int count, const double *s, double *v, int 
     const speed_vec one = {1.0, 1.0, 1.0, 1.0};
     speed_vec t[SPEED_LANES / SPEED_VEC], pw[SPEED_LANES / SPEED_VEC], sum[SPEED_LANES / SPEED_VEC];
     for (int q = 0; q < nv; q++) {
-        double xs[SPEED_VEC];
-        for (int k = 0; k < SPEED_VEC; k++)
-            xs[k] = q * SPEED_VEC + k < count ? s[q * SPEED_VEC + k] : 0.25;
+        /* A whole vector in one load; the last, partial one from
+         * registers (four scalar stores and a vector load would stall on
+         * the store forwarding). */
+        const double *sq = s + q * SPEED_VEC;
+        int left = count - q * SPEED_VEC;
         speed_vec x;
-        memcpy(&x, xs, sizeof x);
+        if (left >= SPEED_VEC)
+            memcpy(&x, sq, sizeof x);
+        else if (left > 0)
+            x = (speed_vec){sq[0], left > 1 ? sq[1] : 0.25, left > 2 ? sq[2] : 0.25, 0.25};
+        else
+            x = 0.25 * one;
         speed_vec b = low ? one - x : x, p = one;
         t[q] = (low ? x : one - x) / b;
         for (int e = m; e; e >>= 1) {
