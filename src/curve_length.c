@@ -334,7 +334,27 @@ static void gk15_multi(const seg_geom *sg, int np, const double *a, const double
     }
     if (nx)
         s[15 * np] = x;
-    geom_speed(sg, 15 * np + nx, s, f);
+    /* Rounding is monotone, so a panel's nodes lie between its first two,
+     * c -+ hw xgk[0]: whole panels are on one side of the middle. Panels
+     * below it, then panels (and x) above it (a segment's quarters, the
+     * halves of a split) go to the vector loop as they are; anything else
+     * is sorted node by node. */
+    int total = 15 * np + nx, split = 0, sorted = 1;
+    if (sg->kind == GEOM_QUAD) {
+        while (split < np && s[15 * split + 1] <= 0.5)
+            split++;
+        for (int p = split; p < np; p++)
+            sorted &= s[15 * p] > 0.5;
+        if (nx && x <= 0.5)
+            sorted &= split == np;
+        split = nx && x <= 0.5 ? total : 15 * split;
+    }
+    if (sg->kind == GEOM_QUAD && sorted) {
+        quad_speed_all(sg, split, s, f, 1);
+        quad_speed_all(sg, total - split, s + split, f + split, 0);
+    } else {
+        geom_speed(sg, total, s, f);
+    }
     if (nx)
         *vx = f[15 * np];
     for (int p = 0; p < np; p++) {
