@@ -6,7 +6,7 @@
  * orders 1..5, open and closed; a cusp against its closed form; the
  * parameter at given arc lengths (accuracy, domain errors, closed wrap);
  * the length tolerance; the length table giving the bits of the direct
- * computation.
+ * computation; sampling by arc length against the reference.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -307,13 +307,84 @@ static void test_length_table_bits(void **state)
     rc_free(&r);
 }
 
+/* Sampling by arc length against the independent quadrature: on curves
+ * in d = 2, 3 and 5 at orders 1 to 3, open and closed, with balanced and
+ * unbalanced derivatives (rough speeds: split panels, quarters on both
+ * sides of a segment's middle), about three samples a segment. Sample k
+ * sits where the reference length from the start is k / (count - 1) (open)
+ * or k / count (closed) of the reference total, to the documented 1e-12 of
+ * the whole length (1e-8 after l1s_curve_length_tol(1e-8)); the samples
+ * are ordered, the open ends are the domain's; l1s_curve_length to each
+ * sample agrees with the reference to 1e-12 of the whole. */
+static void check_samples(rc *r, size_t count, double rel)
+{
+    double a = l1s_curve_start(r->cv), b = l1s_curve_end(r->cv);
+    long double total = rc_ref(r, a, b, 96);
+    /* The reference itself has converged, 100 times below what is
+     * checked (near-cusps of some d = 2 curves slow it down). */
+    assert_true(fabsl(total - rc_ref(r, a, b, 48)) <= 1e-14L * total);
+    double *t = xmalloc(count);
+    assert_int_equal(l1s_curve_sample(r->cv, count, L1S_BY_ARCLENGTH, t), L1S_OK);
+    size_t den = r->closed ? count : count - 1;
+    assert_true(t[0] == a);
+    if (!r->closed)
+        assert_true(t[count - 1] == b);
+    long double worst = 0.0L, ref = 0.0L;
+    for (size_t k = 0; k < count; k++) {
+        assert_true(t[k] >= a && t[k] <= b);
+        if (k > 0) {
+            assert_true(t[k] >= t[k - 1]);
+            ref += rc_ref(r, t[k - 1], t[k], 48); /* the reference to t[k] */
+        }
+        long double want = total * (long double)k / (long double)den;
+        long double err = fabsl(ref - want);
+        worst = err > worst ? err : worst;
+        double len;
+        assert_int_equal(l1s_curve_length(r->cv, a, t[k], &len), L1S_OK);
+        assert_true(fabsl((long double)len - ref) <= (long double)rel * total);
+    }
+    if (!(worst <= (long double)rel * total))
+        print_message("d=%zu K=%d closed=%d worst %Lg of the total\n", r->d, r->order, r->closed,
+                      worst / total);
+    assert_true(worst <= (long double)rel * total);
+    free(t);
+}
+
+static void test_sample_arclength_vs_quadrature(void **state)
+{
+    (void)state;
+    static const size_t dims[] = {2, 3, 5};
+    for (size_t di = 0; di < 3; di++)
+        for (int order = 1; order <= 3; order++)
+            for (int closed = 0; closed <= 1; closed++)
+                for (int balanced = 0; balanced <= 1; balanced++) {
+                    rc r;
+                    rc_make(&r,
+                            900 + 10 * di + (uint64_t)order + 100 * (uint64_t)closed +
+                                1000 * (uint64_t)balanced,
+                            24, dims[di], order, closed, balanced);
+                    check_samples(&r, 71, 1e-12);
+                    rc_free(&r);
+                }
+    /* A looser tolerance holds too (fewer panels, fewer Newton steps). */
+    rc r;
+    rc_make(&r, 977, 24, 3, 2, 0, 0);
+    assert_int_equal(l1s_curve_length_tol(r.cv, 1e-8), L1S_OK);
+    check_samples(&r, 71, 1e-8);
+    rc_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_length_vs_quadrature),  cmocka_unit_test(test_length_1d_turns),
-        cmocka_unit_test(test_length_cusp),           cmocka_unit_test(test_param_at_length),
-        cmocka_unit_test(test_param_at_length_stops), cmocka_unit_test(test_length_tolerance),
+        cmocka_unit_test(test_length_vs_quadrature),
+        cmocka_unit_test(test_length_1d_turns),
+        cmocka_unit_test(test_length_cusp),
+        cmocka_unit_test(test_param_at_length),
+        cmocka_unit_test(test_param_at_length_stops),
+        cmocka_unit_test(test_length_tolerance),
         cmocka_unit_test(test_length_table_bits),
+        cmocka_unit_test(test_sample_arclength_vs_quadrature),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
