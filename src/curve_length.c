@@ -85,12 +85,17 @@ typedef struct seg_geom {
     double w[L1S_HERMITE_MAX_ROW];
 } seg_geom;
 
-/* C(m, i), i = 0..m (exact: m <= 32, every value below 2^53). */
+/* C(m, i), i = 0..m, by Pascal's rule: exact integers (m <= 32, every
+ * value below 2^53), the values of the product formula without its
+ * divisions. */
 static void binomials(int m, double *c)
 {
     c[0] = 1.0;
-    for (int i = 0; i < m; i++)
-        c[i + 1] = c[i] * (double)(m - i) / (double)(i + 1);
+    for (int r = 1; r <= m; r++) {
+        c[r] = 1.0;
+        for (int i = r - 1; i >= 1; i--)
+            c[i] += c[i - 1];
+    }
 }
 
 /* Sets up segment seg; scratch holds d (2K + 1) doubles. */
