@@ -10,7 +10,10 @@
  * instead of de Casteljau's triangle, with the same kind of error bound.
  * All coordinates are brought to the segment's largest row exponent, so the
  * sums of squares neither overflow nor underflow and every length scales
- * exactly with the curve.
+ * exactly with the curve. The speeds are computed in vectors of four lanes,
+ * each lane alone (so a node's speed does not depend on its neighbours),
+ * and are asked for in batches: a segment's four quarter panels at once,
+ * the two halves of a split, a panel and the next Newton iterate.
  *
  * d >= 2: adaptive Gauss-Kronrod (7, 15) quadrature with QUADPACK's error
  * estimate; a panel is accepted when the estimate is at most the
