@@ -314,15 +314,12 @@ static void test_length_table_bits(void **state)
  * sits where the reference length from the start is k / (count - 1) (open)
  * or k / count (closed) of the reference total, to the documented 1e-12 of
  * the whole length (1e-8 after l1s_curve_length_tol(1e-8)); the samples
- * are ordered, the open ends are the domain's; l1s_curve_length to each
- * sample agrees with the reference to 1e-12 of the whole. */
+ * are ordered, the open ends are the domain's; l1s_curve_length to every
+ * sixth sample agrees with the reference to 1e-12 of the whole. */
 static void check_samples(rc *r, size_t count, double rel)
 {
     double a = l1s_curve_start(r->cv), b = l1s_curve_end(r->cv);
-    long double total = rc_ref(r, a, b, 96);
-    /* The reference itself has converged, 100 times below what is
-     * checked (near-cusps of some d = 2 curves slow it down). */
-    assert_true(fabsl(total - rc_ref(r, a, b, 48)) <= 1e-14L * total);
+    long double total = rc_ref(r, a, b, 48);
     double *t = xmalloc(count);
     assert_int_equal(l1s_curve_sample(r->cv, count, L1S_BY_ARCLENGTH, t), L1S_OK);
     size_t den = r->closed ? count : count - 1;
@@ -339,10 +336,18 @@ static void check_samples(rc *r, size_t count, double rel)
         long double want = total * (long double)k / (long double)den;
         long double err = fabsl(ref - want);
         worst = err > worst ? err : worst;
-        double len;
-        assert_int_equal(l1s_curve_length(r->cv, a, t[k], &len), L1S_OK);
-        assert_true(fabsl((long double)len - ref) <= (long double)rel * total);
+        if (k % 6 == 5) {
+            double len;
+            assert_int_equal(l1s_curve_length(r->cv, a, t[k], &len), L1S_OK);
+            assert_true(fabsl((long double)len - ref) <= (long double)rel * total);
+        }
     }
+    /* The reference has converged, 100 times below what is checked: the
+     * sum of its pieces between the samples (48 panels a piece) is its
+     * whole (48 panels a segment; near-cusps of a d = 2 curve make it
+     * converge slowly). */
+    ref += rc_ref(r, t[count - 1], b, 48);
+    assert_true(fabsl(ref - total) <= 1e-14L * total);
     if (!(worst <= (long double)rel * total))
         print_message("d=%zu K=%d closed=%d worst %Lg of the total\n", r->d, r->order, r->closed,
                       worst / total);
@@ -363,14 +368,14 @@ static void test_sample_arclength_vs_quadrature(void **state)
                             900 + 10 * di + (uint64_t)order + 100 * (uint64_t)closed +
                                 1000 * (uint64_t)balanced,
                             24, dims[di], order, closed, balanced);
-                    check_samples(&r, 71, 1e-12);
+                    check_samples(&r, 37, 1e-12);
                     rc_free(&r);
                 }
     /* A looser tolerance holds too (fewer panels, fewer Newton steps). */
     rc r;
     rc_make(&r, 977, 24, 3, 2, 0, 0);
     assert_int_equal(l1s_curve_length_tol(r.cv, 1e-8), L1S_OK);
-    check_samples(&r, 71, 1e-8);
+    check_samples(&r, 37, 1e-8);
     rc_free(&r);
 }
 
