@@ -310,7 +310,7 @@ static void test_length_table_bits(void **state)
 /* Sampling by arc length against the independent quadrature: on curves
  * in d = 2, 3 and 5 at orders 1 to 3, open and closed, with balanced and
  * unbalanced derivatives (rough speeds: split panels, quarters on both
- * sides of a segment's middle), about three samples a segment. Sample k
+ * sides of a segment's middle), 37 samples on 24 segments. Sample k
  * sits where the reference length from the start is k / (count - 1) (open)
  * or k / count (closed) of the reference total, to the documented 1e-12 of
  * the whole length (1e-8 after l1s_curve_length_tol(1e-8)); the samples
