@@ -17,9 +17,28 @@ l1s_status l1s_engine_serial(const l1s_seq *s, int order, const double *p, doubl
 l1s_status l1s_engine_batch(const l1s_seq *s, int order, const double *p, double *deriv,
                             int threads, size_t chunk);
 
-/* pthread pipeline, one stage per order (pipeline.c). */
+/* pipeline over (order, chunk) tasks, one stage per order (pipeline.c):
+ * its workers are an OpenMP team, or pthreads of its own with pin. */
 l1s_status l1s_engine_pipeline(const l1s_seq *s, int order, const double *p, double *deriv,
                                int threads, size_t chunk, int pin);
+
+/* Work that one thread of an engine's team runs once, while the others
+ * start on the windows (the front end's running sum of the chordal steps:
+ * the kernel reads only the steps). done is set once fn has run; an engine
+ * that fails before running it leaves done 0 (the caller then runs it). */
+typedef struct l1s_side_task {
+    void (*fn)(void *ctx);
+    void *ctx;
+    int done;
+} l1s_side_task;
+
+/* The engines after the probe: team threads, already checked with
+ * l1s_threads_available (the front end probed them for its own scans),
+ * and side (or NULL) run on one of them. The same bits as above. */
+l1s_status l1s_engine_batch_team(const l1s_seq *s, int order, const double *p, double *deriv,
+                                 int team, size_t chunk, l1s_side_task *side);
+l1s_status l1s_engine_pipeline_team(const l1s_seq *s, int order, const double *p, double *deriv,
+                                    int team, size_t chunk, int pin, l1s_side_task *side);
 
 /* The pipeline's scheduler (pipeline.c): runs fn on every (stage, chunk)
  * task, stage j >= 2 of a chunk only once stage j-1 has finished every row

@@ -49,7 +49,8 @@ static void sync_acquire(void)
 #endif
 
 static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, double *deriv,
-                                 int team, size_t chunk, double *work, size_t wsize)
+                                 int team, size_t chunk, double *work, size_t wsize,
+                                 l1s_side_task *side)
 {
     size_t n = s->n, block = n * s->d, nc = l1s_chunk_count(n, chunk);
     sync_release();
@@ -57,6 +58,15 @@ static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, d
     {
         sync_acquire();
         double *w = work + (size_t)omp_get_thread_num() * wsize;
+        /* The side task on one thread; the others take chunks meanwhile
+         * (dynamic schedule: its thread joins in when done). */
+        if (side) {
+#pragma omp single nowait
+            {
+                side->fn(side->ctx);
+                side->done = 1;
+            }
+        }
         for (int j = 1; j <= order; j++) {
             const double *in = j == 1 ? p : deriv + (size_t)(j - 2) * block;
             double *out = deriv + (size_t)(j - 1) * block;
@@ -76,34 +86,55 @@ static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, d
     return L1S_OK;
 }
 
-l1s_status l1s_engine_batch(const l1s_seq *s, int order, const double *p, double *deriv,
-                            int threads, size_t chunk)
+static l1s_status batch_checks(const l1s_seq *s, int order, const double *p, double *deriv)
 {
     if (!s || !p || !deriv)
         return L1S_ERR_NULL;
     if (order < 1 || order > L1S_MAX_ORDER)
         return L1S_ERR_ORDER;
-    size_t n = s->n, d = s->d;
-    if (n < 2)
+    if (s->n < 2)
         return L1S_ERR_TOO_FEW;
-    if (chunk < 1)
-        chunk = 1;
-    if (chunk > n)
-        chunk = n;
-    size_t nc = l1s_chunk_count(n, chunk);
+    return L1S_OK;
+}
+
+/* The team size for n rows in chunks of chunk (both clamped as run). */
+static int batch_team(size_t n, size_t *chunk, int threads)
+{
+    if (*chunk < 1)
+        *chunk = 1;
+    if (*chunk > n)
+        *chunk = n;
+    size_t nc = l1s_chunk_count(n, *chunk);
     int team = threads < 1 ? 1 : threads;
-    if ((size_t)team > nc)
-        team = (int)nc;
-    /* libgomp aborts when it cannot start a thread: run with the threads
-     * that can start (the same bits with any team size). */
-    team = l1s_threads_available(team);
-    size_t wsize = l1s_scratch_stride(d);
+    return (size_t)team > nc ? (int)nc : team;
+}
+
+l1s_status l1s_engine_batch_team(const l1s_seq *s, int order, const double *p, double *deriv,
+                                 int team, size_t chunk, l1s_side_task *side)
+{
+    l1s_status st = batch_checks(s, order, p, deriv);
+    if (st != L1S_OK)
+        return st;
+    team = batch_team(s->n, &chunk, team); /* at most the probed team */
+    size_t wsize = l1s_scratch_stride(s->d);
     if (wsize > SIZE_MAX / sizeof(double) / (size_t)team)
         return L1S_ERR_OVERFLOW;
     double *work = aligned_alloc(L1S_SCRATCH_ALIGN, (size_t)team * wsize * sizeof(double));
     if (!work)
         return L1S_ERR_NOMEM;
-    l1s_status st = stage_by_stage(s, order, p, deriv, team, chunk, work, wsize);
+    st = stage_by_stage(s, order, p, deriv, team, chunk, work, wsize, side);
     free(work);
     return st;
+}
+
+l1s_status l1s_engine_batch(const l1s_seq *s, int order, const double *p, double *deriv,
+                            int threads, size_t chunk)
+{
+    l1s_status st = batch_checks(s, order, p, deriv);
+    if (st != L1S_OK)
+        return st;
+    /* libgomp aborts when it cannot start a thread: run with the threads
+     * that can start (the same bits with any team size). */
+    int team = l1s_threads_available(batch_team(s->n, &chunk, threads));
+    return l1s_engine_batch_team(s, order, p, deriv, team, chunk, NULL);
 }

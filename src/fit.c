@@ -26,7 +26,15 @@ typedef struct prep {
     double *owned_u;   /* chordal parameters when the caller gave no u_out */
     double *owned_du;  /* the sequence's steps (seq.du) */
     int team;          /* the front end's threads (prep_team), 0 until probed */
-    size_t rows;       /* output rows: knots, plus the closing repeat row */
+    int team_want;     /* the count that probe asked for */
+    /* The chordal parameters' running sum when the engine runs it (u_sum
+     * != NULL, prepare_curve on a team): u_sum[k] = u_sum[k-1] + du[k-1]
+     * for k < rows, checked; sum_status / sum_index its first failure. */
+    double *u_sum;
+    l1s_status sum_status;
+    size_t sum_index;
+    int repeat;  /* closed: the last row is the closing repeat */
+    size_t rows; /* output rows: knots, plus the closing repeat row */
     double period_end;
     size_t *rows_of; /* input row of each knot when rows were dropped */
     l1s_options opt;
@@ -73,6 +81,7 @@ static int prep_team(prep *p, size_t rows)
         int want = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
         size_t most = rows / PREP_CHUNK;
         want = (size_t)want > most ? (int)most : want;
+        p->team_want = want;
         p->team = rows < PREP_MIN_ROWS || p->opt.engine == L1S_ENGINE_SERIAL || want < 2
                       ? 1
                       : l1s_threads_available(want);
@@ -234,12 +243,9 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
         if (dup == n) {
             if (!u_buf && !(u_buf = p->owned_u = malloc(n * sizeof(double))))
                 return l1s_fail(r, L1S_ERR_NOMEM, 0, 0);
-            u_buf[0] = 0;
-            for (size_t k = 1; k < n; k++) {
-                u_buf[k] = u_buf[k - 1] + p->owned_du[k - 1];
-                if ((st = check_step(u_buf[k - 1], u_buf[k], k, r)) != L1S_OK)
-                    return st;
-            }
+            /* The running sum waits for the engine, which runs it on one of
+             * its threads beside the windows (run_sum, finish_sum). */
+            p->u_sum = u_buf;
             u = u_buf;
             chordal = 2; /* done */
         } else {
@@ -300,16 +306,20 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
          * where they are read (as for functional data). */
     }
     size_t knots = m;
-    /* u holds m >= 2 values here (the caller's, or the chordal ones above). */
-    double period_end = u[m - 1]; // NOLINT(clang-analyzer-core.uninitialized.Assign)
+    /* u holds m >= 2 values here (the caller's, or the chordal ones above;
+     * with u_sum, once the engine has run). */
+    double period_end = p->u_sum ? 0 : u[m - 1]; // NOLINT(clang-analyzer-core.uninitialized.Assign)
     if (p->opt.closed) {
         if (l1s_points_equal(pts + (m - 1) * d, pts, d)) {
             knots = m - 1; /* the closing repeat */
+            p->repeat = 1;
         } else if (chordal) {
             p->owned_du[m - 1] = l1s_param_step(pts + (m - 1) * d, pts, d, p->opt.param);
-            period_end = u[m - 1] + p->owned_du[m - 1];
-            if ((st = check_step(u[m - 1], period_end, n - 1, r)) != L1S_OK)
-                return st;
+            if (!p->u_sum) {
+                period_end = u[m - 1] + p->owned_du[m - 1];
+                if ((st = check_step(u[m - 1], period_end, n - 1, r)) != L1S_OK)
+                    return st;
+            }
         } else {
             /* Caller's parameters: the closing repeat carries the period. */
             return l1s_fail(r, L1S_ERR_PERIOD, n - 1, 0);
@@ -323,6 +333,49 @@ static l1s_status prepare_curve(size_t n, size_t d, const double *points, const 
     p->seq =
         (l1s_seq){knots, d, p->owned_du, p->opt.closed != 0, p->opt.frame, p->owned_du ? NULL : u};
     p->u = u;
+    return L1S_OK;
+}
+
+/* The running sum of the steps (a side task of the engine: the kernel
+ * reads only the steps). In order, the serial loop's bits; stops at the
+ * first failing check. */
+static void run_sum(void *ctx)
+{
+    prep *p = ctx;
+    double *u = p->u_sum;
+    const double *du = p->owned_du;
+    u[0] = 0;
+    for (size_t k = 1; k < p->rows; k++) {
+        u[k] = u[k - 1] + du[k - 1];
+        l1s_status st = check_step(u[k - 1], u[k], k, NULL);
+        if (st != L1S_OK) {
+            p->sum_status = st;
+            p->sum_index = k;
+            return;
+        }
+    }
+}
+
+/* After the engine (side->done: it ran the sum; else here): the sum's
+ * failure, then the closing step's check, which come before any of the
+ * engine's own failures (input order). Sets period_end. */
+static l1s_status finish_sum(prep *p, const l1s_side_task *side, l1s_report *r)
+{
+    if (!p->u_sum)
+        return L1S_OK;
+    if (!side->done)
+        run_sum(p);
+    if (p->sum_status != L1S_OK)
+        return l1s_fail(r, p->sum_status, p->sum_index, 0);
+    size_t m = p->rows;
+    const double *u = p->u_sum;
+    p->period_end = u[m - 1];
+    if (p->opt.closed && !p->repeat) {
+        p->period_end = u[m - 1] + p->owned_du[m - 1];
+        l1s_status st = check_step(u[m - 1], p->period_end, m - 1, r);
+        if (st != L1S_OK)
+            return st;
+    }
     return L1S_OK;
 }
 
@@ -348,24 +401,62 @@ static l1s_status run_method(const prep *p, l1s_method_fn method, void *ctx, dou
     return st == L1S_OK ? st : knot_failure(p, st, r);
 }
 
-static l1s_status run_engine(const prep *p, l1s_method_fn method, void *ctx, double *deriv,
-                             l1s_report *r)
+/* The sum on the calling thread, for a fit that fails before its engine
+ * runs: its failure comes first (input order). */
+static l1s_status sum_now(prep *p, l1s_report *r)
 {
-    if (method)
+    l1s_side_task none = {run_sum, p, 0};
+    return finish_sum(p, &none, r);
+}
+
+/* The engine's team: the front end's probed team when it covers what the
+ * engine wants (the probe had that many threads alive at once, and
+ * libgomp keeps them), or when that probe found fewer threads than it
+ * asked for; else a probe of its own. */
+static int engine_team(const prep *p, int threads, size_t chunk)
+{
+    size_t nc = l1s_chunk_count(p->seq.n, chunk < 1 ? 1 : chunk);
+    int want = (size_t)threads > nc ? (int)nc : threads;
+    if (want < 2)
+        return 1;
+    if (p->team > 1 && want <= p->team)
+        return want;
+    if (p->team > 1 && p->team < p->team_want)
+        return p->team; /* the probe found fewer threads than it asked for */
+    return l1s_threads_available(want);
+}
+
+static l1s_status run_engine(prep *p, l1s_method_fn method, void *ctx, double *deriv, l1s_report *r)
+{
+    l1s_side_task side = {run_sum, p, 0};
+    l1s_status st;
+    if (method) {
+        if ((st = finish_sum(p, &side, r)) != L1S_OK)
+            return st;
         return run_method(p, method, ctx, deriv, r);
+    }
     const l1s_seq *s = &p->seq;
     int order = p->opt.order;
     l1s_engine e = p->opt.engine;
-    l1s_status st;
+    l1s_side_task *sp = p->u_sum ? &side : NULL;
     if (e == L1S_ENGINE_SERIAL) {
         st = l1s_engine_serial(s, order, p->pts, deriv);
     } else {
         int threads = p->opt.threads > 0 ? p->opt.threads : l1s_default_threads();
         size_t chunk = p->opt.chunk > 0 ? p->opt.chunk : L1S_DEFAULT_CHUNK;
-        st = e == L1S_ENGINE_PIPELINE
-                 ? l1s_engine_pipeline(s, order, p->pts, deriv, threads, chunk, p->opt.pin)
-                 : l1s_engine_batch(s, order, p->pts, deriv, threads, chunk);
+        if (e == L1S_ENGINE_PIPELINE)
+            st = l1s_engine_pipeline_team(s, order, p->pts, deriv,
+                                          p->opt.pin ? (threads < 1 ? 1 : threads)
+                                                     : engine_team(p, threads, chunk),
+                                          chunk, p->opt.pin, sp);
+        else
+            st = l1s_engine_batch_team(s, order, p->pts, deriv, engine_team(p, threads, chunk),
+                                       chunk, sp);
     }
+    /* The parameters' failures come first (input order). */
+    l1s_status sum = finish_sum(p, &side, r);
+    if (sum != L1S_OK)
+        return sum;
     if (st != L1S_OK)
         return st;
     /* Finite data can still give slopes beyond the double range (huge
@@ -397,7 +488,7 @@ static void spread_repeat(const prep *p, double *deriv)
 static l1s_status fit_prepared(prep *p, l1s_status st, l1s_method_fn method, void *ctx,
                                double *deriv, l1s_report *report)
 {
-    if (st == L1S_OK && !deriv)
+    if (st == L1S_OK && !deriv && (st = sum_now(p, report)) == L1S_OK)
         st = l1s_fail(report, L1S_ERR_NULL, 0, 0);
     if (st == L1S_OK && (st = run_engine(p, method, ctx, deriv, report)) == L1S_OK) {
         spread_repeat(p, deriv);
@@ -506,17 +597,18 @@ l1s_status l1s_fit_hermite(int functional, size_t n, size_t d, const double *val
     size_t m = p.seq.n, k1 = (size_t)p.opt.order + 1;
     /* m >= 2 knots after a successful preparation (ub: m <= n). */
     double *u = ub ? ub : alloc((m + 1) * sizeof(double));
-    if (u && !ub)
-        memcpy(u, p.u, m * sizeof(double));
     /* The engine and the team write the output: each faults in its part. */
     double *D = alloc(m ? k1 * m * d * sizeof(double) : 1);
     if (!u || !D) {
-        st = l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
+        if ((st = sum_now(&p, report)) == L1S_OK)
+            st = l1s_fail(report, L1S_ERR_NOMEM, 0, 0);
     } else {
         copy_scan cs = {D, p.pts, m * d};
         int team = prep_team(&p, m);
         (void)l1s_team_first((m * d + PREP_CHUNK - 1) / PREP_CHUNK, team, copy_chunk, &cs, m * d);
         st = run_engine(&p, method, ctx, D + m * d, report);
+        if (st == L1S_OK && !ub)
+            memcpy(u, p.u, m * sizeof(double));
     }
     if (st == L1S_OK) {
         *out = (l1s_hermite_data){m, p.opt.order, p.seq.closed, u, D, p.period_end};

@@ -11,13 +11,22 @@
  * One mutex and one condition variable (zstd's pool.c, simplified). A
  * failed task sets the pool's status and wakes everyone: workers stop taking
  * tasks, so nobody waits on a result that will not come, and every worker
- * is joined before the run returns. No OpenMP in here.
+ * is joined before the run returns.
+ *
+ * The engine's workers are an OpenMP team (the threads the fit's front end
+ * just used for its scans, so no thread is created per fit and no idle
+ * OpenMP thread spins beside the workers), the calling thread among them;
+ * with pin, pthreads of its own (l1s_pipeline_run), which it binds to
+ * cores. The pool's state is under its mutex either way.
  */
+#include <omp.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
 #include "engine.h"
+#include "threads.h"
 #include "topology.h"
 
 /* A chunk's reads span at most chunk + 4 consecutive rows (cyclic), so at
@@ -188,6 +197,125 @@ static void *worker_main(void *arg)
     return NULL;
 }
 
+/* The pool of a run, without its threads (q's mutex initialised last, in
+ * place); *team: the workers to use (threads capped at the task count). */
+static l1s_status pool_init(pool *q, const l1s_seq *s, int stages, size_t chunk, int threads,
+                            int pin, l1s_task_fn fn, void *ctx, size_t *team)
+{
+    if (!s || !fn)
+        return L1S_ERR_NULL;
+    if (stages < 1 || s->n < 1)
+        return L1S_ERR_ARG;
+    *q = (pool){0};
+    q->n = s->n;
+    q->chunk = chunk < 1 ? 1 : chunk > s->n ? s->n : chunk;
+    q->nc = l1s_chunk_count(q->n, q->chunk);
+    q->closed = s->closed;
+    q->stages = stages;
+    q->fn = fn;
+    q->ctx = ctx;
+    q->pin = pin;
+    q->status = L1S_OK;
+    if (q->nc > SIZE_MAX / (size_t)stages)
+        return L1S_ERR_OVERFLOW;
+    q->left = q->nc * (size_t)stages;
+    if (stages > 1) {
+        q->missing = malloc((size_t)(stages - 1) * q->nc * sizeof *q->missing);
+        if (!q->missing)
+            return L1S_ERR_NOMEM;
+        size_t list[MAX_NEED];
+        for (size_t c = 0; c < q->nc; c++) {
+            unsigned k = (unsigned)need_chunks(q, c, list);
+            for (int j = 0; j < stages - 1; j++)
+                q->missing[(size_t)j * q->nc + c] = k;
+        }
+    }
+    *team = threads < 1 ? 1 : (size_t)threads;
+    if (*team > q->left)
+        *team = q->left;
+    pthread_mutex_init(&q->mu, NULL);
+    pthread_cond_init(&q->cv, NULL);
+    return L1S_OK;
+}
+
+/* Frees an initialised pool; returns its status. */
+static l1s_status pool_end(pool *q)
+{
+    pthread_cond_destroy(&q->cv);
+    pthread_mutex_destroy(&q->mu);
+    free(q->missing);
+    free(q->ready);
+    return q->status;
+}
+
+static void run_side(l1s_side_task *side)
+{
+    if (side) {
+        side->fn(side->ctx);
+        side->done = 1;
+    }
+}
+
+/* The run on pthreads of its own (team <= 1: on the calling thread); side
+ * (or NULL) on the calling thread while they work, unless a thread could
+ * not be created. */
+static l1s_status pool_run_pthreads(pool *q, size_t team, l1s_side_task *side)
+{
+    if (team <= 1) {
+        /* The synchronous fallback: same scheduler, no threads. */
+        run_side(side);
+        work_loop(q, 0);
+        return pool_end(q);
+    }
+    /* team >= 2 here. */
+    pthread_t *tid = malloc(team * sizeof *tid); // NOLINT(clang-analyzer-optin.portability.UnixAPI)
+    worker_arg *arg =
+        malloc(team * sizeof *arg); // NOLINT(clang-analyzer-optin.portability.UnixAPI)
+    if (!tid || !arg) {
+        free(tid);
+        free(arg);
+        q->status = L1S_ERR_NOMEM;
+        return pool_end(q);
+    }
+    size_t started = 0;
+    for (; started < team; started++) {
+        arg[started] = (worker_arg){q, (int)started};
+        if (pthread_create(&tid[started], NULL, worker_main, &arg[started]) != 0) {
+            pthread_mutex_lock(&q->mu);
+            if (q->status == L1S_OK)
+                q->status = L1S_ERR_THREAD;
+            pthread_cond_broadcast(&q->cv);
+            pthread_mutex_unlock(&q->mu);
+            break;
+        }
+    }
+    if (started == team)
+        run_side(side);
+    for (size_t i = 0; i < started; i++)
+        pthread_join(tid[i], NULL);
+    free(tid);
+    free(arg);
+    return pool_end(q);
+}
+
+/* The run on an OpenMP team of `team` threads (probed), the calling
+ * thread worker 0, which runs side (or NULL) first. */
+static l1s_status pool_run_team(pool *q, size_t team, l1s_side_task *side)
+{
+    l1s_curve_sync_release();
+#pragma omp parallel num_threads((int)team) if (team > 1)
+    {
+        l1s_curve_sync_acquire();
+        int w = omp_get_thread_num();
+        if (w == 0)
+            run_side(side);
+        work_loop(q, w);
+        l1s_curve_sync_release();
+    }
+    l1s_curve_sync_acquire();
+    return pool_end(q);
+}
+
 /*
  * Runs every (stage, chunk) task of a sequence once, in dependency order.
  * threads <= 1 runs them on the calling thread; otherwise `threads` workers
@@ -198,78 +326,10 @@ static void *worker_main(void *arg)
 l1s_status l1s_pipeline_run(const l1s_seq *s, int stages, size_t chunk, int threads, int pin,
                             l1s_task_fn fn, void *ctx)
 {
-    if (!s || !fn)
-        return L1S_ERR_NULL;
-    if (stages < 1 || s->n < 1)
-        return L1S_ERR_ARG;
-    pool q = {0};
-    q.n = s->n;
-    q.chunk = chunk < 1 ? 1 : chunk > s->n ? s->n : chunk;
-    q.nc = l1s_chunk_count(q.n, q.chunk);
-    q.closed = s->closed;
-    q.stages = stages;
-    q.fn = fn;
-    q.ctx = ctx;
-    q.pin = pin;
-    q.status = L1S_OK;
-    if (q.nc > SIZE_MAX / (size_t)stages)
-        return L1S_ERR_OVERFLOW;
-    q.left = q.nc * (size_t)stages;
-    if (stages > 1) {
-        q.missing = malloc((size_t)(stages - 1) * q.nc * sizeof *q.missing);
-        if (!q.missing)
-            return L1S_ERR_NOMEM;
-        size_t list[MAX_NEED];
-        for (size_t c = 0; c < q.nc; c++) {
-            unsigned k = (unsigned)need_chunks(&q, c, list);
-            for (int j = 0; j < stages - 1; j++)
-                q.missing[(size_t)j * q.nc + c] = k;
-        }
-    }
-    size_t team = threads < 1 ? 1 : (size_t)threads;
-    if (team > q.left)
-        team = q.left;
-    if (team == 1) {
-        /* The synchronous fallback: same scheduler, no threads. */
-        pthread_mutex_init(&q.mu, NULL);
-        pthread_cond_init(&q.cv, NULL);
-        work_loop(&q, 0);
-    } else {
-        /* team >= 2 here (the analyzer cannot see it through q.left). */
-        pthread_t *tid =
-            malloc(team * sizeof *tid); // NOLINT(clang-analyzer-optin.portability.UnixAPI)
-        worker_arg *arg =
-            malloc(team * sizeof *arg); // NOLINT(clang-analyzer-optin.portability.UnixAPI)
-        if (!tid || !arg) {
-            free(tid);
-            free(arg);
-            free(q.missing);
-            return L1S_ERR_NOMEM;
-        }
-        pthread_mutex_init(&q.mu, NULL);
-        pthread_cond_init(&q.cv, NULL);
-        size_t started = 0;
-        for (; started < team; started++) {
-            arg[started] = (worker_arg){&q, (int)started};
-            if (pthread_create(&tid[started], NULL, worker_main, &arg[started]) != 0) {
-                pthread_mutex_lock(&q.mu);
-                if (q.status == L1S_OK)
-                    q.status = L1S_ERR_THREAD;
-                pthread_cond_broadcast(&q.cv);
-                pthread_mutex_unlock(&q.mu);
-                break;
-            }
-        }
-        for (size_t i = 0; i < started; i++)
-            pthread_join(tid[i], NULL);
-        free(tid);
-        free(arg);
-    }
-    pthread_cond_destroy(&q.cv);
-    pthread_mutex_destroy(&q.mu);
-    free(q.missing);
-    free(q.ready);
-    return q.status;
+    pool q;
+    size_t team;
+    l1s_status st = pool_init(&q, s, stages, chunk, threads, pin, fn, ctx, &team);
+    return st != L1S_OK ? st : pool_run_pthreads(&q, team, NULL);
 }
 
 /* The engine's task: one l1s_order_step on one worker's scratch. */
@@ -291,8 +351,8 @@ static l1s_status order_task(void *ctx, int stage, size_t lo, size_t hi, int wor
     return L1S_OK;
 }
 
-l1s_status l1s_engine_pipeline(const l1s_seq *s, int order, const double *p, double *deriv,
-                               int threads, size_t chunk, int pin)
+l1s_status l1s_engine_pipeline_team(const l1s_seq *s, int order, const double *p, double *deriv,
+                                    int team, size_t chunk, int pin, l1s_side_task *side)
 {
     if (!s || !p || !deriv)
         return L1S_ERR_NULL;
@@ -300,17 +360,31 @@ l1s_status l1s_engine_pipeline(const l1s_seq *s, int order, const double *p, dou
         return L1S_ERR_ORDER;
     if (s->n < 2)
         return L1S_ERR_TOO_FEW;
-    if (threads < 1)
-        threads = 1;
+    if (team < 1)
+        team = 1;
     size_t wsize = l1s_scratch_stride(s->d);
-    if (wsize > SIZE_MAX / sizeof(double) / (size_t)threads)
+    if (wsize > SIZE_MAX / sizeof(double) / (size_t)team)
         return L1S_ERR_OVERFLOW;
     engine_ctx e = {s, p, deriv,
-                    aligned_alloc(L1S_SCRATCH_ALIGN, (size_t)threads * wsize * sizeof(double)),
-                    wsize};
+                    aligned_alloc(L1S_SCRATCH_ALIGN, (size_t)team * wsize * sizeof(double)), wsize};
     if (!e.work)
         return L1S_ERR_NOMEM;
-    l1s_status st = l1s_pipeline_run(s, order, chunk, threads, pin, order_task, &e);
+    pool q;
+    size_t workers;
+    l1s_status st = pool_init(&q, s, order, chunk, team, pin, order_task, &e, &workers);
+    if (st == L1S_OK)
+        st = pin ? pool_run_pthreads(&q, workers, side) : pool_run_team(&q, workers, side);
     free(e.work);
     return st;
+}
+
+l1s_status l1s_engine_pipeline(const l1s_seq *s, int order, const double *p, double *deriv,
+                               int threads, size_t chunk, int pin)
+{
+    if (threads < 1)
+        threads = 1;
+    /* The OpenMP team (without pin) needs its threads checked: libgomp
+     * aborts when it cannot start one. */
+    int team = pin ? threads : l1s_threads_available(threads);
+    return l1s_engine_pipeline_team(s, order, p, deriv, team, chunk, pin, NULL);
 }

@@ -371,14 +371,111 @@ static void test_front_end_team(void **state)
     free(o2);
 }
 
-/* Every pipeline worker is joined when the call returns. */
+/* With chordal parameters on a team, the engine runs the parameters'
+ * running sum on one of its threads beside the windows (fit.c run_sum):
+ * for both engines, 2 and 3 threads, open and closed, fits and curve
+ * objects, the same parameters, period and bits as the serial engine, and
+ * a failure of the sum or of the closing step reported at its row, before
+ * anything the engine computed: expected rows worked out by hand, not
+ * taken from the code. */
+static void test_front_end_sum_overlap(void **state)
+{
+    (void)state;
+    eng_rng r = {11};
+    size_t n = 50001, d = 3;
+    double *pts = malloc(n * d * sizeof(double)), *bad = malloc(n * d * sizeof(double));
+    double *u1 = malloc(n * sizeof(double)), *u2 = malloc(n * sizeof(double));
+    double *o1 = malloc(3 * n * d * sizeof(double)), *o2 = malloc(3 * n * d * sizeof(double));
+    assert_true(pts && bad && u1 && u2 && o1 && o2);
+    eng_curve(&r, ENG_WALK, n, d, pts);
+    const l1s_engine engines[] = {L1S_ENGINE_BATCH, L1S_ENGINE_PIPELINE};
+    l1s_options a, b;
+    l1s_options_init(&a);
+    a.order = 3;
+    a.engine = L1S_ENGINE_SERIAL;
+    for (int closed = 0; closed <= 1; closed++) {
+        a.closed = closed;
+        assert_int_equal(l1s_fit_curve(n, d, pts, NULL, &a, u1, o1, NULL), L1S_OK);
+        l1s_curve *ca = NULL;
+        assert_int_equal(l1s_curve_fit(&ca, n, d, pts, NULL, &a, NULL), L1S_OK);
+        for (int e = 0; e < 2; e++)
+            for (int t = 2; t <= 3; t++) {
+                b = a;
+                b.engine = engines[e];
+                b.threads = t;
+                memset(u2, 0, n * sizeof(double));
+                assert_int_equal(l1s_fit_curve(n, d, pts, NULL, &b, u2, o2, NULL), L1S_OK);
+                assert_memory_equal(u1, u2, n * sizeof(double));
+                assert_memory_equal(o1, o2, 3 * n * d * sizeof(double));
+                l1s_curve *cb = NULL;
+                assert_int_equal(l1s_curve_fit(&cb, n, d, pts, NULL, &b, NULL), L1S_OK);
+                assert_memory_equal(l1s_curve_params(ca), l1s_curve_params(cb), n * sizeof(double));
+                double ea = l1s_curve_end(ca), eb = l1s_curve_end(cb);
+                assert_memory_equal(&ea, &eb, sizeof ea);
+                for (int j = 1; j <= 3; j++)
+                    assert_memory_equal(l1s_curve_derivs(ca, j), l1s_curve_derivs(cb, j),
+                                        n * d * sizeof(double));
+                l1s_curve_free(cb);
+            }
+        l1s_curve_free(ca);
+    }
+    /* Failures of the sum: kind 0, two chords of 1.5e308 (each finite, their
+     * sum is not): NOT_FINITE at the row after the far point; kind 1, a
+     * chord of 1e300 and back: the next unit-size chord is lost next to
+     * u ~ 2e300, NOT_INCREASING two rows after the far point; kind 2
+     * (closed), the last point 1.5e308 away: the closing step makes the
+     * period infinite, NOT_FINITE at the last row. */
+    static const size_t rows[] = {1, 16384, 30000, 49998};
+    for (int kind = 0; kind < 3; kind++)
+        for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+            size_t i = kind == 2 ? n - 1 : rows[k];
+            memcpy(bad, pts, n * d * sizeof(double));
+            bad[i * d] += kind == 1 ? 1e300 : 1.5e308;
+            size_t want_row = kind == 0 ? i + 1 : kind == 1 ? i + 2 : n - 1;
+            l1s_status want = kind == 1 ? L1S_ERR_NOT_INCREASING : L1S_ERR_NOT_FINITE;
+            for (int e = 0; e < 2; e++)
+                for (int t = 2; t <= 3; t++) {
+                    b = a;
+                    b.closed = kind == 2;
+                    b.engine = engines[e];
+                    b.threads = t;
+                    l1s_report rb;
+                    assert_int_equal(l1s_fit_curve(n, d, bad, NULL, &b, u2, o2, &rb), want);
+                    assert_int_equal(rb.index, want_row);
+                    assert_int_equal(rb.column, 0);
+                    l1s_curve *cb = NULL;
+                    assert_int_equal(l1s_curve_fit(&cb, n, d, bad, NULL, &b, &rb), want);
+                    assert_null(cb);
+                    assert_int_equal(rb.index, want_row);
+                    /* A null output: still the sum's failure first. */
+                    assert_int_equal(l1s_fit_curve(n, d, bad, NULL, &b, u2, NULL, &rb), want);
+                    assert_int_equal(rb.index, want_row);
+                }
+            if (kind == 2)
+                break;
+        }
+    free(pts);
+    free(bad);
+    free(u1);
+    free(u2);
+    free(o1);
+    free(o2);
+}
+
+/* Every pipeline worker is joined when the call returns: with pin, its
+ * own pthreads; without, its workers are an OpenMP team, whose threads
+ * libgomp keeps for the next region (as the batch engine's), so after a
+ * first call of the same size the thread count must not grow. */
 static void test_pipeline_joins(void **state)
 {
     (void)state;
     eng_rng r = {8};
     problem p;
     problem_make(&p, &r, ENG_WALK, 3000, 2, 3, 0, L1S_FRAME_LOCAL);
+    int cold = eng_thread_count();
+    assert_int_equal(l1s_engine_pipeline(&p.s, 3, p.pts, p.out, 8, 16, 0), L1S_OK);
     int before = eng_thread_count();
+    assert_true(before >= cold && before <= cold + 7);
     assert_true(before >= 1);
     for (int k = 0; k < 20; k++) {
         assert_int_equal(l1s_engine_pipeline(&p.s, 3, p.pts, p.out, 8, 16, k % 2), L1S_OK);
@@ -420,7 +517,7 @@ int main(void)
         cmocka_unit_test(test_short_sequences), cmocka_unit_test(test_large),
         cmocka_unit_test(test_fit_api),         cmocka_unit_test(test_pipeline_joins),
         cmocka_unit_test(test_arguments),       cmocka_unit_test(test_steps_from_x),
-        cmocka_unit_test(test_front_end_team),
+        cmocka_unit_test(test_front_end_team),  cmocka_unit_test(test_front_end_sum_overlap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
