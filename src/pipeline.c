@@ -24,10 +24,45 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "curve_internal.h" /* l1s_curve_sync_* (TSan and libgomp) */
 #include "engine.h"
 #include "threads.h"
 #include "topology.h"
+
+#if defined(__SANITIZE_THREAD__)
+#define L1S_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define L1S_TSAN 1
+#endif
+#endif
+
+#ifdef L1S_TSAN
+#include <stdatomic.h>
+/* libgomp is not instrumented, so TSan cannot see the start and end of a
+ * region: these atomics restate them (release before, acquire after), in
+ * this file so that the compiler keeps the region's captured values
+ * before the release (as engine_batch.c). */
+static atomic_uint gomp_sync;
+static void sync_release(void)
+{
+    atomic_fetch_add_explicit(&gomp_sync, 1, memory_order_release);
+}
+static void sync_acquire(void)
+{
+    (void)atomic_load_explicit(&gomp_sync, memory_order_acquire);
+}
+/* The region's captured values (q, side, team) go into libgomp's argument
+ * block on this thread's stack after the release, inside the parallel
+ * construct, and a pooled thread reads them before its acquire: a race only
+ * in TSan's view (libgomp's own wake-up orders them), so pool_run_team's
+ * own accesses, those two pointers, are not instrumented; everything the
+ * workers touch through them is (work_loop, the tasks). */
+#define NO_TSAN __attribute__((no_sanitize_thread))
+#else
+#define sync_release() ((void)0)
+#define sync_acquire() ((void)0)
+#define NO_TSAN
+#endif
 
 /* A chunk's reads span at most chunk + 4 consecutive rows (cyclic), so at
  * most ceil((chunk + 4) / chunk) + 1 <= 6 chunks. */
@@ -300,19 +335,19 @@ static l1s_status pool_run_pthreads(pool *q, size_t team, l1s_side_task *side)
 
 /* The run on an OpenMP team of `team` threads (probed), the calling
  * thread worker 0, which runs side (or NULL) first. */
-static l1s_status pool_run_team(pool *q, size_t team, l1s_side_task *side)
+NO_TSAN static l1s_status pool_run_team(pool *q, size_t team, l1s_side_task *side)
 {
-    l1s_curve_sync_release();
+    sync_release();
 #pragma omp parallel num_threads((int)team) if (team > 1)
     {
-        l1s_curve_sync_acquire();
+        sync_acquire();
         int w = omp_get_thread_num();
         if (w == 0)
             run_side(side);
         work_loop(q, w);
-        l1s_curve_sync_release();
+        sync_release();
     }
-    l1s_curve_sync_acquire();
+    sync_acquire();
     return pool_end(q);
 }
 
