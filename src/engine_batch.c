@@ -106,7 +106,8 @@ static int batch_team(size_t n, size_t *chunk, int threads)
         *chunk = n;
     size_t nc = l1s_chunk_count(n, *chunk);
     int team = threads < 1 ? 1 : threads;
-    return (size_t)team > nc ? (int)nc : team;
+    team = (size_t)team > nc ? (int)nc : team;
+    return team < 1 ? 1 : team; /* nc >= 1 (n >= 2), for the analyzer */
 }
 
 l1s_status l1s_engine_batch_team(const l1s_seq *s, int order, const double *p, double *deriv,
