@@ -119,7 +119,7 @@ typedef enum l1s_engine {
     L1S_ENGINE_AUTO = 0,    /* batch when built with OpenMP, else serial */
     L1S_ENGINE_SERIAL = 1,  /* the single-threaded reference */
     L1S_ENGINE_BATCH = 2,   /* OpenMP team over chunks of windows */
-    L1S_ENGINE_PIPELINE = 3 /* pthread pipeline, one stage per order */
+    L1S_ENGINE_PIPELINE = 3 /* task pipeline, one stage per order */
 } l1s_engine;
 
 /* Options of a fit. Always initialise with l1s_options_init, then change the
@@ -655,7 +655,7 @@ L1S_API int l1s_default_threads(void);
 /* What this build of the library has. */
 typedef enum l1s_feature {
     L1S_FEATURE_OPENMP = 1,   /* the batch engine (L1S_ENGINE_BATCH) */
-    L1S_FEATURE_PIPELINE = 2, /* the pthread pipeline (L1S_ENGINE_PIPELINE) */
+    L1S_FEATURE_PIPELINE = 2, /* the task pipeline (L1S_ENGINE_PIPELINE) */
     L1S_FEATURE_HWLOC = 3     /* topology-aware defaults and pinning */
 } l1s_feature;
 
