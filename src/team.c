@@ -18,7 +18,10 @@ size_t l1s_team_first(size_t nc, int team, l1s_chunk_fn chunk, void *ctx, size_t
         return none;
     }
     l1s_curve_sync_release();
-#pragma omp parallel for num_threads(team) schedule(static)
+    /* Dynamic: a scan has few chunks (13 at n = 2e5), so a static split
+     * leaves one thread a chunk more, and a thread that wakes late holds
+     * the region for its whole share; the results do not depend on it. */
+#pragma omp parallel for num_threads(team) schedule(dynamic)
     for (size_t c = 0; c < nc; c++) {
         l1s_curve_sync_acquire();
         first[c] = chunk(c, ctx);
