@@ -19,6 +19,7 @@
 #include "commands.h"
 #include "data.h"
 #include "diag.h"
+#include "fitblocks.h"
 #include "fitmsg.h"
 #include "help.h"
 #include "opts.h"
@@ -243,6 +244,11 @@ static int fit_batch(const cli_opts *o, cli_format ofmt, cli_out *out, cli_progr
         return rc;
     if (cli_cuts(o)) {
         rc = fit_pieces(o, &b.dt, ofmt, out, prog);
+        cli_data_free(&b.dt);
+        return rc;
+    }
+    /* Large open curves into a file: in blocks, the same bytes. */
+    if ((rc = cli_fit_blocks(o, &b.dt, ofmt, out, prog)) != CLI_FIT_WHOLE) {
         cli_data_free(&b.dt);
         return rc;
     }

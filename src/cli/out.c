@@ -5,8 +5,11 @@
  * so a failure (or an interrupt) never leaves a half-written OUT. Rows of
  * numbers are formatted (cli_fmt17) on several threads and written in
  * order. readlink, fchmod and fstatvfs are POSIX.1-2008 (the build's
- * _POSIX_C_SOURCE).
+ * _POSIX_C_SOURCE); sync_file_range (cli_out_writeback) is Linux's.
  */
+#if defined(__linux__) && !defined(_GNU_SOURCE)
+#define _GNU_SOURCE /* sync_file_range */
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
@@ -35,8 +38,10 @@ struct cli_out {
     char *tmp;  /* the temporary file being written */
     char *buf;
     size_t len;
-    int err;    /* errno of the first write failure */
-    int direct; /* path is a device or a pipe: written in place */
+    int err;         /* errno of the first write failure */
+    int direct;      /* path is a device or a pipe: written in place */
+    uint64_t pos;    /* bytes written to fd by raw_write */
+    uint64_t kicked; /* bytes whose writeback cli_out_writeback started */
 };
 
 /* The temporary file to remove if a signal ends the program. */
@@ -155,6 +160,7 @@ static void raw_write(cli_out *o, const char *s, size_t n)
         }
         s += k;
         n -= (size_t)k;
+        o->pos += (uint64_t)k;
     }
 }
 
@@ -180,6 +186,39 @@ static void put(cli_out *o, const char *s, size_t n)
 void cli_out_write(cli_out *o, const void *p, size_t n)
 {
     put(o, p, n);
+}
+
+void cli_out_write_now(cli_out *o, const void *p, size_t n)
+{
+    flush(o);
+    raw_write(o, p, n);
+}
+
+void cli_out_writeback(cli_out *o)
+{
+    if (!cli_out_seekable(o) || o->err || o->pos <= o->kicked)
+        return;
+#if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
+    /* Starts the writeback without waiting for it; the commit's fsync
+     * still waits for all of it. A failure here changes nothing. */
+    (void)sync_file_range(o->fd, (off_t)o->kicked, (off_t)(o->pos - o->kicked),
+                          SYNC_FILE_RANGE_WRITE);
+#endif
+    o->kicked = o->pos;
+}
+
+int cli_out_rewind(cli_out *o)
+{
+    if (!cli_out_seekable(o) || o->err)
+        return CLI_INTERNAL;
+    o->len = 0;
+    if (ftruncate(o->fd, 0) != 0 || lseek(o->fd, 0, SEEK_SET) != 0) {
+        o->err = errno;
+        return CLI_INTERNAL;
+    }
+    o->pos = 0;
+    o->kicked = 0;
+    return CLI_OK;
 }
 
 void cli_out_str(cli_out *o, const char *s)

@@ -15,6 +15,15 @@ typedef struct cli_out cli_out;
  * renamed over path by cli_out_commit. An unwritable path is CLI_INPUT. */
 int cli_out_open(cli_out **out, const char *path);
 void cli_out_write(cli_out *o, const void *p, size_t n);
+/* Writes the buffer, then p itself (no copy into the buffer: large blocks). */
+void cli_out_write_now(cli_out *o, const void *p, size_t n);
+/* A temporary file: starts writing back what was written since the last
+ * call (Linux: sync_file_range), so that the device works while the
+ * program computes and the commit's fsync waits less. Else nothing. */
+void cli_out_writeback(cli_out *o);
+/* A temporary file without a write error: discards everything written
+ * (the file is empty again). CLI_INTERNAL otherwise or on failure. */
+int cli_out_rewind(cli_out *o);
 void cli_out_str(cli_out *o, const char *s);
 void cli_out_printf(cli_out *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Writes the buffer out now (streams: rows reach the reader promptly). */

@@ -62,8 +62,7 @@ int cli_writer_begin(cli_writer *w, cli_out *out, cli_format fmt, size_t ncols,
     return CLI_OK;
 }
 
-/* Host doubles to little-endian bytes. */
-static void to_le(double *v, size_t n)
+void cli_le_doubles(double *v, size_t n)
 {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
     for (size_t i = 0; i < n; i++) {
@@ -96,7 +95,7 @@ int cli_writer_rows(cli_writer *w, size_t nrows, cli_row_fn fn, const void *ctx)
         size_t here = nrows - r < per ? nrows - r : per;
         for (size_t k = 0; k < here; k++)
             fn(ctx, r + k, blk + k * w->ncols);
-        to_le(blk, here * w->ncols);
+        cli_le_doubles(blk, here * w->ncols);
         cli_out_write(w->out, blk, here * w->ncols * sizeof(double));
         cli_progress_add(w->prog, (double)here);
     }
@@ -124,7 +123,7 @@ void cli_writer_row(cli_writer *w, const double *vals)
         for (size_t c = 0; c < w->ncols; c += 64) {
             size_t here = w->ncols - c < 64 ? w->ncols - c : 64;
             memcpy(tmp, vals + c, here * sizeof(double));
-            to_le(tmp, here);
+            cli_le_doubles(tmp, here);
             cli_out_write(w->out, tmp, here * sizeof(double));
         }
     }

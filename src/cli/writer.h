@@ -30,6 +30,8 @@ int cli_writer_rows(cli_writer *w, size_t nrows, cli_row_fn fn, const void *ctx)
 void cli_writer_row(cli_writer *w, const double *vals);
 /* Completes the table (.npy: the header's row count). */
 int cli_writer_end(cli_writer *w);
+/* Host doubles to little-endian bytes, in place. */
+void cli_le_doubles(double *v, size_t n);
 /* The .npy header of a rows x cols float64 array, padded so that the data
  * start at a multiple of 64 (min_len: pad to at least that). Returns its
  * length (at most 256), or 0 if buf is too small. */
