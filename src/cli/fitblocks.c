@@ -55,6 +55,7 @@ typedef struct job {
     int u_ready;                    /* u0 is summed */
     size_t next_block;              /* the next block to fit */
     size_t turn;                    /* the next block to write */
+    int dropped;                    /* a thread took cli_out_drop_old */
     int failed;                     /* the points fail: the whole path words it */
     int stop;                       /* failed, or a write failed */
 } job;
@@ -205,6 +206,12 @@ static void *run_worker(void *arg)
 {
     worker *w = arg;
     job *j = w->j;
+    pthread_mutex_lock(&j->mu);
+    int drop = !j->dropped;
+    j->dropped = 1;
+    pthread_mutex_unlock(&j->mu);
+    if (drop) /* the first thread here: the others take the steps meanwhile */
+        cli_out_drop_old(j->out);
     if (!step_pass(j))
         return NULL;
     for (;;) {
@@ -312,6 +319,7 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
     cli_progress_begin(prog, what, (double)j.n, CLI_UNIT_POINTS);
     pthread_mutex_init(&j.mu, NULL);
     pthread_cond_init(&j.cv, NULL);
+    cli_out_sync_begin(out);
     pthread_t tid[MAX_TEAM];
     size_t started = 0;
     /* Helpers that cannot start leave their blocks to the others. */
@@ -323,6 +331,7 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
         pthread_join(tid[t], NULL);
     pthread_cond_destroy(&j.cv);
     pthread_mutex_destroy(&j.mu);
+    cli_out_sync_end(out);
     if (cli_out_failed(out)) {
         cli_progress_cancel(prog);
         rc = CLI_OK; /* the commit reports the write error */

@@ -42,6 +42,15 @@ struct cli_out {
     int direct;      /* path is a device or a pipe: written in place */
     uint64_t pos;    /* bytes written to fd by raw_write */
     uint64_t kicked; /* bytes whose writeback cli_out_writeback started */
+    /* The syncer (cli_out_sync_begin): a thread that makes the bytes
+     * written so far durable while the program goes on. */
+    int syncing;
+    pthread_t syncer;
+    pthread_mutex_t smu;
+    pthread_cond_t scv;
+    uint64_t sync_want; /* bytes written: what the syncer may make durable */
+    int sync_quit;
+    int sync_err; /* errno of a failed fdatasync, for the commit */
 };
 
 /* The temporary file to remove if a signal ends the program. */
@@ -194,8 +203,92 @@ void cli_out_write_now(cli_out *o, const void *p, size_t n)
     raw_write(o, p, n);
 }
 
+/* The syncer: at every SYNC_STEP bytes written, starts their writeback
+ * and waits for them with fdatasync (the device's cache flush included),
+ * so that the commit's fsync finds only the last bytes to wait for. It
+ * waits on the device, with almost no CPU. */
+#define SYNC_STEP ((uint64_t)8 << 20)
+
+static void *syncer_main(void *arg)
+{
+    cli_out *o = arg;
+    uint64_t done = 0;
+    pthread_mutex_lock(&o->smu);
+    for (;;) {
+        while (!o->sync_quit && o->sync_want < done + SYNC_STEP)
+            pthread_cond_wait(&o->scv, &o->smu);
+        if (o->sync_quit)
+            break;
+        uint64_t want = o->sync_want;
+        pthread_mutex_unlock(&o->smu);
+#if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
+        (void)sync_file_range(o->fd, (off_t)done, (off_t)(want - done), SYNC_FILE_RANGE_WRITE);
+#endif
+        int r = fdatasync(o->fd), e = errno;
+        pthread_mutex_lock(&o->smu);
+        /* A write error is seen once per file: kept for the commit. */
+        if (r != 0 && e != EINVAL && e != EROFS && !o->sync_err)
+            o->sync_err = e;
+        done = want;
+    }
+    pthread_mutex_unlock(&o->smu);
+    return NULL;
+}
+
+void cli_out_sync_begin(cli_out *o)
+{
+    if (!cli_out_seekable(o) || o->syncing)
+        return;
+    pthread_mutex_init(&o->smu, NULL);
+    pthread_cond_init(&o->scv, NULL);
+    o->sync_want = o->pos;
+    o->sync_quit = 0;
+    if (pthread_create(&o->syncer, NULL, syncer_main, o) == 0) {
+        o->syncing = 1;
+        return;
+    }
+    pthread_cond_destroy(&o->scv);
+    pthread_mutex_destroy(&o->smu);
+}
+
+void cli_out_sync_end(cli_out *o)
+{
+    if (!o || !o->syncing)
+        return;
+    pthread_mutex_lock(&o->smu);
+    o->sync_quit = 1;
+    pthread_cond_signal(&o->scv);
+    pthread_mutex_unlock(&o->smu);
+    pthread_join(o->syncer, NULL);
+    pthread_cond_destroy(&o->scv);
+    pthread_mutex_destroy(&o->smu);
+    o->syncing = 0;
+    if (o->sync_err && !o->err)
+        o->err = o->sync_err;
+}
+
+void cli_out_drop_old(const cli_out *o)
+{
+    if (!cli_out_seekable(o))
+        return;
+    int fd = open(o->path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0)
+        return;
+    struct stat st;
+    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode))
+        (void)posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    close(fd);
+}
+
 void cli_out_writeback(cli_out *o)
 {
+    if (o->syncing) {
+        pthread_mutex_lock(&o->smu);
+        o->sync_want = o->pos;
+        pthread_cond_signal(&o->scv);
+        pthread_mutex_unlock(&o->smu);
+        return;
+    }
     if (!cli_out_seekable(o) || o->err || o->pos <= o->kicked)
         return;
 #if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
@@ -209,6 +302,7 @@ void cli_out_writeback(cli_out *o)
 
 int cli_out_rewind(cli_out *o)
 {
+    cli_out_sync_end(o);
     if (!cli_out_seekable(o) || o->err)
         return CLI_INTERNAL;
     o->len = 0;
@@ -480,6 +574,7 @@ static void sync_dir(const char *path)
 
 int cli_out_commit(cli_out *o)
 {
+    cli_out_sync_end(o);
     flush(o);
     const char *name = o->path ? o->path : "<stdout>";
     int rc = CLI_OK;
@@ -512,6 +607,7 @@ void cli_out_abort(cli_out *o)
 {
     if (!o)
         return;
+    cli_out_sync_end(o);
     if (o->fd >= 0 && o->fd != STDOUT_FILENO)
         close(o->fd);
     if (o->tmp) {

@@ -21,6 +21,18 @@ void cli_out_write_now(cli_out *o, const void *p, size_t n);
  * call (Linux: sync_file_range), so that the device works while the
  * program computes and the commit's fsync waits less. Else nothing. */
 void cli_out_writeback(cli_out *o);
+/* A temporary file: starts a thread that, while the program goes on,
+ * makes what cli_out_writeback announces durable (fdatasync), so that the
+ * commit's fsync waits only for the rest; its errors reach the commit.
+ * Ended by cli_out_sync_end, the commit, the abort or the rewind. Nothing
+ * (and no error) when the thread cannot start or out is not a temporary
+ * file. */
+void cli_out_sync_begin(cli_out *o);
+void cli_out_sync_end(cli_out *o);
+/* A temporary file: drops the page cache of the file that the commit
+ * will replace (its content stays as it is), which the rename would
+ * otherwise drop (about 0.3 ms a MB here) after everything else. */
+void cli_out_drop_old(const cli_out *o);
 /* A temporary file without a write error: discards everything written
  * (the file is empty again). CLI_INTERNAL otherwise or on failure. */
 int cli_out_rewind(cli_out *o);
