@@ -162,7 +162,7 @@ static size_t assemble(const job *j, worker *w, size_t b)
     w->u[0] = j->u0[b];
     for (size_t k = 1; k < rows; k++)
         w->u[k] = w->u[k - 1] + j->du[lo + k - 1];
-    if (!j->csv) {
+    if (!w->text) { /* binary */
         for (size_t k = 0; k < rows; k++) {
             double *v = w->vals + k * nc;
             v[0] = w->u[k];
@@ -298,12 +298,14 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
         team = j.nblocks;
     if (team > MAX_TEAM)
         team = MAX_TEAM;
+    if (team < 1)
+        team = 1;
     worker w[MAX_TEAM];
     memset(w, 0, sizeof w);
     size_t nnames = 0;
     char **names = cli_output_names(dt, o->order, 0, &nnames);
     j.du = malloc((j.n - 1) * sizeof(double));
-    j.u0 = malloc(j.nblocks * sizeof(double));
+    j.u0 = malloc((j.nblocks + 1) * sizeof(double)); /* nblocks >= 2 (applies) */
     int ok = names && nnames == j.ncols && j.du && j.u0;
     for (size_t t = 0; t < team && ok; t++)
         ok = worker_alloc(&w[t], &j);

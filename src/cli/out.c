@@ -8,7 +8,7 @@
  * _POSIX_C_SOURCE); sync_file_range (cli_out_writeback) is Linux's.
  */
 #if defined(__linux__) && !defined(_GNU_SOURCE)
-#define _GNU_SOURCE /* sync_file_range */
+#define _GNU_SOURCE /* sync_file_range */ /* NOLINT(bugprone-reserved-identifier) */
 #endif
 #include <errno.h>
 #include <fcntl.h>
