@@ -13,7 +13,7 @@
  * or value. A file's size is known up front; a pipe's only at its end, so
  * a bad binary value from a pipe is reported once the rest has been read.
  */
-#define _DEFAULT_SOURCE /* MAP_POPULATE */ /* NOLINT(bugprone-reserved-identifier) */
+#define _DEFAULT_SOURCE /* NOLINT(bugprone-reserved-identifier) */
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
@@ -729,12 +729,11 @@ static int map_binary_file(cli_reader *r, cli_table *t, size_t rows)
     if (r->itemsize != 8 || r->swap || r->data_start % 8 != 0 || r->size > SIZE_MAX ||
         r->block != SIZE_MAX)
         return 0;
-#ifdef MAP_POPULATE
-    int flags = MAP_PRIVATE | MAP_POPULATE; /* fault the pages in once, in bulk */
-#else
-    int flags = MAP_PRIVATE;
-#endif
-    void *m = mmap(NULL, (size_t)r->size, PROT_READ | PROT_WRITE, flags, r->fd, 0);
+    /* Not MAP_POPULATE: on a writable private mapping it copies every page
+     * (breaking copy-on-write in advance), serially: 55 ms for the 24 MB
+     * of a 1e6 x 3 file here, against 5 ms for the first touch by the
+     * check below (a read maps the file's cached pages, over the team). */
+    void *m = mmap(NULL, (size_t)r->size, PROT_READ | PROT_WRITE, MAP_PRIVATE, r->fd, 0);
     if (m == MAP_FAILED)
         return 0;
     t->map = m;
