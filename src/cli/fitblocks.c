@@ -57,6 +57,8 @@ typedef struct job {
     size_t turn;                    /* the next block to write */
     int dropped;                    /* a thread took cli_out_drop_old */
     int failed;                     /* the points fail: the whole path words it */
+    int write_err;                  /* errno of a failed pwrite */
+    uint64_t base;                  /* binary: the offset of row 0 (after the header) */
     int stop;                       /* failed, or a write failed */
 } job;
 
@@ -229,6 +231,21 @@ static void *run_worker(void *arg)
             pthread_cond_wait(&j->cv, &j->mu);
         pthread_mutex_unlock(&j->mu);
         size_t bytes = assemble(j, w, b);
+        if (!j->csv) {
+            /* Binary rows have their place: written at once, in any order. */
+            int e = cli_out_pwrite(j->out, w->vals, bytes,
+                                   j->base + (uint64_t)block_lo(b) * j->ncols * sizeof(double));
+            cli_progress_add(j->prog, (double)(block_hi(j, b) - block_lo(b)));
+            if (e) {
+                pthread_mutex_lock(&j->mu);
+                j->write_err = j->write_err ? j->write_err : e;
+                j->stop = 1;
+                pthread_cond_broadcast(&j->cv);
+                pthread_mutex_unlock(&j->mu);
+                return NULL;
+            }
+            continue;
+        }
         pthread_mutex_lock(&j->mu);
         while (!j->stop && j->turn != b)
             pthread_cond_wait(&j->cv, &j->mu);
@@ -236,7 +253,7 @@ static void *run_worker(void *arg)
         pthread_mutex_unlock(&j->mu);
         if (!go)
             return NULL;
-        /* Only the thread whose turn it is touches out. */
+        /* CSV: in order; only the thread whose turn it is touches out. */
         cli_out_write_now(j->out, j->csv ? (const void *)w->text : (const void *)w->vals, bytes);
         cli_out_writeback(j->out);
         cli_progress_add(j->prog, (double)(block_hi(j, b) - block_lo(b)));
@@ -319,6 +336,10 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
         CLI_OK)
         goto done;
     cli_progress_begin(prog, what, (double)j.n, CLI_UNIT_POINTS);
+    if (!j.csv) {
+        cli_out_flush(out); /* the header, then the rows at their offsets */
+        j.base = wr.header_len;
+    }
     pthread_mutex_init(&j.mu, NULL);
     pthread_cond_init(&j.cv, NULL);
     cli_out_sync_begin(out);
@@ -334,6 +355,8 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
     pthread_cond_destroy(&j.cv);
     pthread_mutex_destroy(&j.mu);
     cli_out_sync_end(out);
+    if (j.write_err)
+        cli_out_fail(out, j.write_err);
     if (cli_out_failed(out)) {
         cli_progress_cancel(prog);
         rc = CLI_OK; /* the commit reports the write error */

@@ -222,7 +222,8 @@ static void *syncer_main(void *arg)
         uint64_t want = o->sync_want;
         pthread_mutex_unlock(&o->smu);
 #if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
-        (void)sync_file_range(o->fd, (off_t)done, (off_t)(want - done), SYNC_FILE_RANGE_WRITE);
+        /* The whole file (bytes may arrive out of order: cli_out_pwrite). */
+        (void)sync_file_range(o->fd, 0, 0, SYNC_FILE_RANGE_WRITE);
 #endif
         int r = fdatasync(o->fd), e = errno;
         pthread_mutex_lock(&o->smu);
@@ -265,6 +266,35 @@ void cli_out_sync_end(cli_out *o)
     o->syncing = 0;
     if (o->sync_err && !o->err)
         o->err = o->sync_err;
+}
+
+int cli_out_pwrite(cli_out *o, const void *p, size_t n, uint64_t off)
+{
+    const char *s = p;
+    size_t left = n;
+    while (left > 0) {
+        ssize_t k = pwrite(o->fd, s, left, (off_t)off);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k < 0)
+            return errno;
+        s += k;
+        off += (uint64_t)k;
+        left -= (size_t)k;
+    }
+    if (o->syncing) {
+        pthread_mutex_lock(&o->smu);
+        o->sync_want += n;
+        pthread_cond_signal(&o->scv);
+        pthread_mutex_unlock(&o->smu);
+    }
+    return 0;
+}
+
+void cli_out_fail(cli_out *o, int err)
+{
+    if (!o->err)
+        o->err = err;
 }
 
 void cli_out_drop_old(const cli_out *o)

@@ -29,6 +29,12 @@ void cli_out_writeback(cli_out *o);
  * file. */
 void cli_out_sync_begin(cli_out *o);
 void cli_out_sync_end(cli_out *o);
+/* From any thread, for writers that know where their bytes go (after
+ * cli_out_flush): n bytes at offset off (pwrite). 0, or the errno of the
+ * failure, which the caller hands to cli_out_fail. */
+int cli_out_pwrite(cli_out *o, const void *p, size_t n, uint64_t off);
+/* A write failed with errno err: the commit reports it (the first stays). */
+void cli_out_fail(cli_out *o, int err);
 /* A temporary file: drops the page cache of the file that the commit
  * will replace (its content stays as it is), which the rename would
  * otherwise drop (about 0.3 ms a MB here) after everything else. */
