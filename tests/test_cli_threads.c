@@ -217,12 +217,39 @@ static void test_replace(void **state)
     free(pts);
 }
 
+/* A file-size limit in the middle of the blocks (binary rows at their
+ * offsets, CSV in order): one line, status 1, nothing left behind. */
+static void test_write_limit(void **state)
+{
+    (void)state;
+    size_t n = N_NPY, d = 3;
+    double *pts = tc_walk(n, d);
+    const char *in = tc_write_npy("walk.npy", "<f8", 1, n, d, pts);
+    const char *outs[] = {tc_path("lim.npy"), tc_path("lim.csv")};
+    for (int k = 0; k < 2; k++) {
+        tc_child c = tc_start(
+            (const char *const[]){"fit", "--order", "2", "--threads", "2", "-o", outs[k], in, NULL},
+            0, 1000000);
+        int st = tc_wait(&c);
+        assert_true(WIFEXITED(st));
+        assert_int_equal(WEXITSTATUS(st), 1);
+        char *err = tc_read(tc_path("stderr.txt"), NULL);
+        char want[1024];
+        snprintf(want, sizeof want, "l1spline: write error on '%s': File too large\n", outs[k]);
+        assert_string_equal(err, want);
+        free(err);
+        assert_false(tc_exists(outs[k]));
+        assert_false(tc_temp_left());
+    }
+    free(pts);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_npy_same_bytes), cmocka_unit_test(test_csv_same_bytes),
         cmocka_unit_test(test_blocks_taken),   cmocka_unit_test(test_late_failure),
-        cmocka_unit_test(test_replace),
+        cmocka_unit_test(test_replace),        cmocka_unit_test(test_write_limit),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }
