@@ -55,7 +55,6 @@ typedef struct job {
     int u_ready;                    /* u0 is summed */
     size_t next_block;              /* the next block to fit */
     size_t turn;                    /* the next block to write */
-    int dropped;                    /* a thread took cli_out_drop_old */
     int failed;                     /* the points fail: the whole path words it */
     int write_err;                  /* errno of a failed pwrite */
     uint64_t base;                  /* binary: the offset of row 0 (after the header) */
@@ -208,12 +207,6 @@ static void *run_worker(void *arg)
 {
     worker *w = arg;
     job *j = w->j;
-    pthread_mutex_lock(&j->mu);
-    int drop = !j->dropped;
-    j->dropped = 1;
-    pthread_mutex_unlock(&j->mu);
-    if (drop) /* the first thread here: the others take the steps meanwhile */
-        cli_out_drop_old(j->out);
     if (!step_pass(j))
         return NULL;
     for (;;) {

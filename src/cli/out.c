@@ -297,19 +297,6 @@ void cli_out_fail(cli_out *o, int err)
         o->err = err;
 }
 
-void cli_out_drop_old(const cli_out *o)
-{
-    if (!cli_out_seekable(o))
-        return;
-    int fd = open(o->path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
-    if (fd < 0)
-        return;
-    struct stat st;
-    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode))
-        (void)posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
-    close(fd);
-}
-
 void cli_out_writeback(cli_out *o)
 {
     if (o->syncing) {

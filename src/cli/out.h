@@ -35,10 +35,6 @@ void cli_out_sync_end(cli_out *o);
 int cli_out_pwrite(cli_out *o, const void *p, size_t n, uint64_t off);
 /* A write failed with errno err: the commit reports it (the first stays). */
 void cli_out_fail(cli_out *o, int err);
-/* A temporary file: drops the page cache of the file that the commit
- * will replace (its content stays as it is), which the rename would
- * otherwise drop (about 0.3 ms a MB here) after everything else. */
-void cli_out_drop_old(const cli_out *o);
 /* A temporary file without a write error: discards everything written
  * (the file is empty again). CLI_INTERNAL otherwise or on failure. */
 int cli_out_rewind(cli_out *o);
