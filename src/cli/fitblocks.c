@@ -2,15 +2,15 @@
 /*
  * fit in blocks (fitblocks.h). The whole-input path runs one library fit,
  * then writes its 56 MB (1e6 x 3, K = 2, .npy) in one serial stretch,
- * which the commit's fsync then waits for: about a third of a two-thread
- * run. Here every thread of the team takes the next block of CLI_FIT_BLOCK
- * points, fits it with its halos (l1s_fit_block_curve: the whole fit's
- * rows, bit for bit), assembles its rows (binary) or text (CSV) in a
- * buffer of its own, and writes them when the blocks before it are written
- * (the output order, whatever the team), then starts their writeback
- * (cli_out_writeback). So the writing and the device's work overlap the
- * fitting, the derivatives live in a few cache-sized buffers instead of
- * K n d doubles, and the bytes are the whole path's for every team size.
+ * which the commit's fsync then waits for. Here every thread of the team
+ * takes the next block of CLI_FIT_BLOCK points, fits it with its halos
+ * (l1s_fit_block_curve: the whole fit's rows, bit for bit), assembles its
+ * rows in a buffer of its own and writes them: binary rows at their offset
+ * at once (cli_out_pwrite), CSV text in block order (the thread whose turn
+ * it is). A syncer thread (cli_out_sync_begin) makes the bytes durable
+ * meanwhile, so that writing, the device's work and the fitting overlap;
+ * the derivatives live in a few cache-sized buffers instead of K n d
+ * doubles; the bytes are the whole path's for every team size.
  *
  * Before the blocks: the parameter steps, in chunks over the team (the
  * library's l1s_steps, as every fit computes them), and then, on one
