@@ -4,8 +4,8 @@
  * open curve into a file. The bytes are the same with 1, 2 and 3 threads,
  * the same as the whole-input path's (--engine serial takes it) and, for
  * CSV, the stream's (--stream); every value is the library's whole fit
- * (l1s_fit_curve, read back here by the helpers' own .npy and CSV
- * readers); a failure deep in the input is the whole path's message and
+ * (l1s_fit_curve with the serial engine, read back here by the helpers'
+ * own .npy and CSV readers); a failure deep in the input is the whole path's message and
  * leaves no output, and an existing output is replaced whole. The name
  * carries "thread": the TSan build runs it.
  */
@@ -13,6 +13,21 @@
 
 #define N_NPY 50000 /* three blocks of 16384, the last with the rest */
 #define N_CSV 40000
+
+/* The oracle: the library's fit of the same points by its serial
+ * reference engine (no team: the blocks use the batch engine, and the
+ * test process stays free of OpenMP regions under TSan). 0, or -1. */
+static int serial_ref(tc_fit_ref *f, size_t n, size_t d, const double *pts)
+{
+    l1s_options o;
+    l1s_options_init(&o);
+    o.order = 2;
+    o.engine = L1S_ENGINE_SERIAL;
+    *f = (tc_fit_ref){n, d, pts, malloc(n * sizeof(double)), malloc(2 * n * d * sizeof(double))};
+    return f->u && f->deriv && l1s_fit_curve(n, d, pts, NULL, &o, f->u, f->deriv, NULL) == L1S_OK
+               ? 0
+               : -1;
+}
 
 /* The rows of a fit table against the library's fit of the same points. */
 static void expect_fit(const double *v, size_t rows, size_t cols, const tc_fit_ref *ref)
@@ -64,7 +79,7 @@ static void test_npy_same_bytes(void **state)
     double *pts = tc_walk(n, d);
     const char *in = tc_write_npy("walk.npy", "<f8", 1, n, d, pts);
     tc_fit_ref ref;
-    assert_int_equal(tc_fit_ref_init(&ref, n, d, 2, pts), 0);
+    assert_int_equal(serial_ref(&ref, n, d, pts), 0);
     const char *t[] = {"1", "2", "3"};
     for (int k = 0; k < 3; k++) {
         char name[32];
@@ -119,7 +134,7 @@ static void test_csv_same_bytes(void **state)
         back[i] = strtod(s, NULL);
     }
     tc_fit_ref ref;
-    assert_int_equal(tc_fit_ref_init(&ref, n, d, 2, back), 0);
+    assert_int_equal(serial_ref(&ref, n, d, back), 0);
     char *one = run_out(in, tc_path("fit1.csv"), "1", NULL);
     free(run_out(in, tc_path("fit2.csv"), "2", NULL));
     free(run_out(in, tc_path("whole.csv"), "2", "--engine=serial"));
@@ -163,6 +178,16 @@ static void test_blocks_taken(void **state)
     free(pts);
 }
 
+/* The failing fit's team: the blocks' second thread. Under TSan one thread:
+ * the whole-input fit that words the failure opens the library's OpenMP
+ * regions again, and TSan, blind to libgomp's wake-up of its pooled
+ * threads, reports their shared variables (src/team.c) as a race. */
+#if defined(__SANITIZE_THREAD__)
+#define FAIL_THREADS "1"
+#else
+#define FAIL_THREADS "2"
+#endif
+
 /* A duplicate point in the last block, and one in the first: the whole
  * path's message and status, the old output untouched, no temporary. */
 static void test_late_failure(void **state)
@@ -176,7 +201,7 @@ static void test_late_failure(void **state)
         const char *in = tc_write_npy("dup.npy", "<f8", 1, n, d, pts);
         const char *out = tc_write_text("old.npy", "old content\n");
         tc_result a, b;
-        TC_RUN(&a, "fit", "--order", "2", "--threads", "2", "-o", out, in);
+        TC_RUN(&a, "fit", "--order", "2", "--threads", FAIL_THREADS, "-o", out, in);
         TC_RUN(&b, "fit", "--order", "2", "--engine", "serial", "-o", out, in);
         assert_int_equal(a.status, 2);
         assert_int_equal(b.status, 2);
