@@ -347,7 +347,7 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
         pthread_join(tid[t], NULL);
     pthread_cond_destroy(&j.cv);
     pthread_mutex_destroy(&j.mu);
-    cli_out_sync_end(out);
+    /* The syncer goes on: the commit's fsync joins it. */
     if (j.write_err)
         cli_out_fail(out, j.write_err);
     if (cli_out_failed(out)) {

@@ -591,12 +591,14 @@ static void sync_dir(const char *path)
 
 int cli_out_commit(cli_out *o)
 {
-    cli_out_sync_end(o);
     flush(o);
     const char *name = o->path ? o->path : "<stdout>";
     int rc = CLI_OK;
     if (!o->err && o->tmp)
         o->err = sync_file(o);
+    /* The syncer's last fdatasync ran alongside the fsync; its error, if
+     * any, is the commit's too (an error is reported once per file). */
+    cli_out_sync_end(o);
     if (o->err) {
         cli_error("write error on '%s': %s", name, strerror(o->err));
         rc = CLI_INTERNAL;

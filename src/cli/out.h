@@ -24,7 +24,8 @@ void cli_out_writeback(cli_out *o);
 /* A temporary file: starts a thread that, while the program goes on,
  * makes what cli_out_writeback announces durable (fdatasync), so that the
  * commit's fsync waits only for the rest; its errors reach the commit.
- * Ended by cli_out_sync_end, the commit, the abort or the rewind. Nothing
+ * Ended by cli_out_sync_end, the abort, the rewind, or the commit (after
+ * its fsync, which its last fdatasync then overlaps). Nothing
  * (and no error) when the thread cannot start or out is not a temporary
  * file. */
 void cli_out_sync_begin(cli_out *o);
