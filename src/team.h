@@ -3,7 +3,8 @@
  * The first event of a scan in chunks, over a team (team.c): every chunk
  * reports its first event, and the first in chunk order wins, so the
  * answer is the serial scan's whatever the team. Used by the fit's front
- * end (fit.c) and the CLI's check of a binary table (src/cli/input.c).
+ * end (fit.c); the CLI's check of a binary table (src/cli/input.c) runs on
+ * pthreads instead (no OpenMP pool spinning next to fit's own team).
  */
 #ifndef L1S_TEAM_H
 #define L1S_TEAM_H

@@ -269,12 +269,40 @@ static void test_write_limit(void **state)
     free(pts);
 }
 
+/* Non-finite values in a large binary input: the check over the team
+ * reports the first in input order, whichever thread scans it. */
+static void test_first_bad_value(void **state)
+{
+    (void)state;
+    size_t n = N_NPY, d = 3;
+    double *pts = tc_walk(n, d);
+    pts[45000 * d + 2] = NAN;
+    const char *in1 = tc_write_npy("bad1.npy", "<f8", 1, n, d, pts);
+    pts[10000 * d + 1] = INFINITY;
+    const char *in2 = tc_write_npy("bad2.npy", "<f8", 1, n, d, pts);
+    const char *t[] = {"1", "2", "3"};
+    for (int k = 0; k < 3; k++) {
+        tc_result a, b;
+        TC_RUN(&a, "fit", "--order", "2", "--threads", t[k], "-o", tc_path("bad.npy"), in1);
+        TC_RUN(&b, "fit", "--order", "2", "--threads", t[k], "-o", tc_path("bad.npy"), in2);
+        assert_int_equal(a.status, 2);
+        assert_int_equal(b.status, 2);
+        tc_expect_err(&a, "%s: record 45000, column 2: not a finite number: nan", in1);
+        tc_expect_err(&b, "%s: record 10000, column 1: not a finite number: inf", in2);
+        assert_false(tc_exists(tc_path("bad.npy")));
+        tc_free(&a);
+        tc_free(&b);
+    }
+    free(pts);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_npy_same_bytes), cmocka_unit_test(test_csv_same_bytes),
-        cmocka_unit_test(test_blocks_taken),   cmocka_unit_test(test_late_failure),
-        cmocka_unit_test(test_replace),        cmocka_unit_test(test_write_limit),
+        cmocka_unit_test(test_npy_same_bytes),  cmocka_unit_test(test_csv_same_bytes),
+        cmocka_unit_test(test_blocks_taken),    cmocka_unit_test(test_late_failure),
+        cmocka_unit_test(test_replace),         cmocka_unit_test(test_write_limit),
+        cmocka_unit_test(test_first_bad_value),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }

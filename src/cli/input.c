@@ -18,6 +18,7 @@
 #include <fcntl.h>
 #include <inttypes.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,8 +33,6 @@
 #include "input.h"
 #include "npy.h"
 #include "raw.h"
-#include "team.h"
-#include "threads.h"
 
 #define BLOCK ((size_t)1 << 20)
 
@@ -746,30 +745,53 @@ static int map_binary_file(cli_reader *r, cli_table *t, size_t rows)
 }
 
 /* first_not_finite over a team, for a whole binary table (the first touch
- * of a mapped file's pages, its page faults, is most of the work): chunks
- * of TEAM_CHUNK values, the first bad value of the first chunk that has one
- * (the serial scan's answer, whatever the team: l1s_team_first). */
-#define TEAM_CHUNK ((size_t)1 << 16)
-typedef struct finite_scan {
+ * of a mapped file's pages, its page faults, is most of the work): thread
+ * t scans the t-th of `team` contiguous ranges, and the first bad value of
+ * the first range that has one is the serial scan's answer, whatever the
+ * team. pthreads, not an OpenMP region: libgomp's pooled thread would spin
+ * for milliseconds after the region, next to fit's own team
+ * (fitblocks.c), 3 % of a two-thread fit's CPU time. */
+#define TEAM_CHUNK ((size_t)1 << 16) /* values a thread at least */
+#define TEAM_MAX 16
+typedef struct finite_part {
     const double *v;
-    size_t n;
+    size_t lo, hi, first; /* first: the first bad index, or hi */
     int allow_nan;
-} finite_scan;
+} finite_part;
 
-static size_t finite_chunk(size_t c, void *ctx)
+static void *finite_part_run(void *arg)
 {
-    const finite_scan *f = ctx;
-    size_t lo = c * TEAM_CHUNK, len = f->n - lo < TEAM_CHUNK ? f->n - lo : TEAM_CHUNK;
-    size_t k = first_not_finite(f->v + lo, len, f->allow_nan);
-    return k < len ? lo + k : f->n;
+    finite_part *p = arg;
+    p->first = p->lo + first_not_finite(p->v + p->lo, p->hi - p->lo, p->allow_nan);
+    return NULL;
 }
 
 static size_t team_first_not_finite(const double *v, size_t n, int allow_nan, int threads)
 {
-    size_t nc = (n + TEAM_CHUNK - 1) / TEAM_CHUNK;
-    int team = threads > 1 && nc >= 4 ? l1s_threads_available(threads) : 1;
-    finite_scan f = {v, n, allow_nan};
-    return l1s_team_first(nc, team, finite_chunk, &f, n);
+    size_t team = threads > 1 ? (size_t)threads : 1;
+    if (team > TEAM_MAX)
+        team = TEAM_MAX;
+    if (team > n / TEAM_CHUNK)
+        team = n / TEAM_CHUNK ? n / TEAM_CHUNK : 1;
+    finite_part part[TEAM_MAX];
+    pthread_t tid[TEAM_MAX];
+    int started[TEAM_MAX] = {0};
+    size_t each = n / team;
+    for (size_t t = 0; t < team; t++)
+        part[t] = (finite_part){v, t * each, t + 1 == team ? n : (t + 1) * each, 0, allow_nan};
+    for (size_t t = 1; t < team; t++)
+        started[t] = pthread_create(&tid[t], NULL, finite_part_run, &part[t]) == 0;
+    finite_part_run(&part[0]);
+    for (size_t t = 1; t < team; t++) {
+        if (started[t])
+            pthread_join(tid[t], NULL);
+        else
+            finite_part_run(&part[t]); /* a thread that could not start: here */
+    }
+    for (size_t t = 0; t < team; t++)
+        if (part[t].first < part[t].hi)
+            return part[t].first;
+    return n;
 }
 
 /* The first value of t that is not finite, reported (or held). */
