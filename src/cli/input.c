@@ -773,7 +773,7 @@ static size_t team_first_not_finite(const double *v, size_t n, int allow_nan, in
         team = TEAM_MAX;
     if (team > n / TEAM_CHUNK)
         team = n / TEAM_CHUNK ? n / TEAM_CHUNK : 1;
-    finite_part part[TEAM_MAX];
+    finite_part part[TEAM_MAX] = {{NULL, 0, 0, 0, 0}};
     pthread_t tid[TEAM_MAX];
     int started[TEAM_MAX] = {0};
     size_t each = n / team;
