@@ -69,15 +69,32 @@ typedef struct worker {
     char *text;    /* CSV: the block's text */
 } worker;
 
-static size_t block_lo(size_t b)
+/* Blocks of CLI_FIT_BLOCK rows, but the last two blocks' worth and the
+ * rest (2 to 3 of them) cut in quarters, so that the team ends within a
+ * quarter block of each other; the last block takes what is left (fewer
+ * than two quarters). Every block but the last has a full halo after it
+ * (a quarter is 4096 rows). */
+#define TAIL_BLOCK (CLI_FIT_BLOCK / 4)
+
+static size_t big_blocks(size_t n)
 {
-    return b * CLI_FIT_BLOCK;
+    return n / CLI_FIT_BLOCK - 2; /* n >= 2 CLI_FIT_BLOCK (applies) */
 }
 
-/* The last block takes the rest (fewer than 2 CLI_FIT_BLOCK rows). */
+static size_t block_count(size_t n)
+{
+    return big_blocks(n) + (n - big_blocks(n) * CLI_FIT_BLOCK) / TAIL_BLOCK;
+}
+
+static size_t block_lo(const job *j, size_t b)
+{
+    size_t big = big_blocks(j->n);
+    return b <= big ? b * CLI_FIT_BLOCK : big * CLI_FIT_BLOCK + (b - big) * TAIL_BLOCK;
+}
+
 static size_t block_hi(const job *j, size_t b)
 {
-    return b + 1 == j->nblocks ? j->n : (b + 1) * CLI_FIT_BLOCK;
+    return b + 1 == j->nblocks ? j->n : block_lo(j, b + 1);
 }
 
 static void stop_failed(job *j)
@@ -113,7 +130,7 @@ static int sum_steps(job *j)
 {
     double u = 0;
     for (size_t b = 0; b < j->nblocks; b++) {
-        size_t lo = block_lo(b), hi = block_hi(j, b);
+        size_t lo = block_lo(j, b), hi = block_hi(j, b);
         j->u0[b] = u;
         for (size_t i = lo; i < hi && i + 1 < j->n; i++) {
             double next = u + j->du[i];
@@ -158,7 +175,7 @@ static int step_pass(job *j)
 /* Block b's rows into w's buffer; its byte count. */
 static size_t assemble(const job *j, worker *w, size_t b)
 {
-    size_t lo = block_lo(b), rows = block_hi(j, b) - lo, d = j->d, nc = j->ncols;
+    size_t lo = block_lo(j, b), rows = block_hi(j, b) - lo, d = j->d, nc = j->ncols;
     const double *pts = j->pts + lo * d;
     w->u[0] = j->u0[b];
     for (size_t k = 1; k < rows; k++)
@@ -194,7 +211,7 @@ static size_t assemble(const job *j, worker *w, size_t b)
 /* Block b fitted and assembled: 0 when it fails. */
 static int fit_block(const job *j, worker *w, size_t b)
 {
-    size_t lo = block_lo(b), hi = block_hi(j, b);
+    size_t lo = block_lo(j, b), hi = block_hi(j, b);
     size_t left = lo > 0 ? j->halo : 0, right = hi < j->n ? j->halo : 0;
     unsigned flags = (lo == 0 ? L1S_BLOCK_FIRST : 0u) | (hi == j->n ? L1S_BLOCK_LAST : 0u);
     l1s_report rep;
@@ -227,8 +244,8 @@ static void *run_worker(void *arg)
         if (!j->csv) {
             /* Binary rows have their place: written at once, in any order. */
             int e = cli_out_pwrite(j->out, w->vals, bytes,
-                                   j->base + (uint64_t)block_lo(b) * j->ncols * sizeof(double));
-            cli_progress_add(j->prog, (double)(block_hi(j, b) - block_lo(b)));
+                                   j->base + (uint64_t)block_lo(j, b) * j->ncols * sizeof(double));
+            cli_progress_add(j->prog, (double)(block_hi(j, b) - block_lo(j, b)));
             if (e) {
                 pthread_mutex_lock(&j->mu);
                 j->write_err = j->write_err ? j->write_err : e;
@@ -249,7 +266,7 @@ static void *run_worker(void *arg)
         /* CSV: in order; only the thread whose turn it is touches out. */
         cli_out_write_now(j->out, j->csv ? (const void *)w->text : (const void *)w->vals, bytes);
         cli_out_writeback(j->out);
-        cli_progress_add(j->prog, (double)(block_hi(j, b) - block_lo(b)));
+        cli_progress_add(j->prog, (double)(block_hi(j, b) - block_lo(j, b)));
         pthread_mutex_lock(&j->mu);
         j->turn++;
         if (cli_out_failed(j->out))
@@ -269,7 +286,7 @@ static void worker_free(worker *w)
 
 static int worker_alloc(worker *w, job *j)
 {
-    size_t rows = 2 * CLI_FIT_BLOCK; /* the last block's bound */
+    size_t rows = CLI_FIT_BLOCK; /* a block's bound (the last: < 2 TAIL_BLOCK) */
     w->j = j;
     w->deriv = malloc((size_t)j->order * rows * j->d * sizeof(double));
     w->u = malloc(rows * sizeof(double));
@@ -297,7 +314,7 @@ int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_o
         return CLI_FIT_WHOLE;
     job j = {.pts = dt->y, .n = dt->n, .d = dt->dim, .order = o->order, .out = out, .prog = prog};
     j.ncols = 1 + ((size_t)o->order + 1) * j.d;
-    j.nblocks = j.n / CLI_FIT_BLOCK;
+    j.nblocks = block_count(j.n);
     j.nchunks = (j.n - 1 + STEP_CHUNK - 1) / STEP_CHUNK;
     j.halo = L1S_BLOCK_HALO(o->order);
     j.csv = ofmt == CLI_FMT_CSV;
