@@ -37,7 +37,8 @@
 
 #define STEP_CHUNK ((size_t)1 << 16) /* steps per chunk of the step pass */
 #define MAX_TEAM 16
-#define NUM_MAX 32 /* cli_fmt17's at most 24 characters and a separator */
+#define MAX_COLS 64 /* a thread's buffers stay below 40 MB (CSV text) */
+#define NUM_MAX 32  /* cli_fmt17's at most 24 characters and a separator */
 
 typedef struct job {
     const double *pts;
@@ -297,14 +298,15 @@ static int worker_alloc(worker *w, job *j)
 
 /* The fits the blocks serve: open, parametric, the local method, the
  * batch engine (the default), no duplicates to drop, at least two blocks,
- * into a temporary file (rewound when the whole path must run after all). */
+ * at most MAX_COLS columns, into a temporary file (rewound when the whole
+ * path must run after all). */
 static int applies(const cli_opts *o, const cli_data *dt, const cli_out *out)
 {
     return !o->functional && !o->closed && !o->drop_duplicates && !cli_cuts(o) &&
            o->method == CLI_METHOD_LOCAL &&
            (o->engine == L1S_ENGINE_AUTO || o->engine == L1S_ENGINE_BATCH) && !dt->fitted &&
-           dt->n >= 2 * CLI_FIT_BLOCK && dt->dim > 0 && dt->dim <= 64 && o->order >= 1 &&
-           cli_out_seekable(out);
+           dt->n >= 2 * CLI_FIT_BLOCK && dt->dim > 0 && dt->dim <= MAX_COLS && o->order >= 1 &&
+           1 + ((size_t)o->order + 1) * dt->dim <= MAX_COLS && cli_out_seekable(out);
 }
 
 int cli_fit_blocks(const cli_opts *o, const cli_data *dt, cli_format ofmt, cli_out *out,
