@@ -5,7 +5,11 @@ on a 1e6 x 3 float64 .npy file (a random walk, written here with the
 standard library only), with --threads 1 and --threads 2, the minimum of
 --reps runs each, interleaved (so that load on a shared machine hits both
 alike). Prints one JSON line: {"kind": "cli_fit", "n":, "d":, "K":,
-"t1":, "t2":, "speedup":}; bench_summary.py --cli reads it.
+"t1":, "t2":, "speedup":, "cpu1":, "cpu2":, "load":}; bench_summary.py
+--cli reads it. cpu1, cpu2: the CPU time (user + system) of the fastest
+run of each; load: the 1-minute load average before the runs (on a
+machine shared with other jobs, a two-thread run may not get two cores:
+then t2 is close to cpu2).
 
     bench_cli.py L1SPLINE WORKDIR [--n N] [--reps R]
 """
@@ -13,6 +17,7 @@ import argparse
 import json
 import os
 import random
+import resource
 import struct
 import subprocess
 import sys
@@ -41,10 +46,14 @@ def write_npy(path, n, d, seed=20261223):
 
 
 def run_once(exe, inp, out, threads, order):
+    """Wall time and CPU time (user + system) of one run."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     subprocess.run([exe, "fit", "--order", str(order), "--threads", str(threads), "-q",
                     "-o", out, inp], check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
 def main():
@@ -59,14 +68,16 @@ def main():
     out = os.path.join(a.workdir, "cli-walk-%d-fit.npy" % a.n)
     if not os.path.exists(inp):
         write_npy(inp, a.n, d)
+    load = os.getloadavg()[0]
     run_once(a.exe, inp, out, 1, order)  # untimed: page cache, first touch
-    best = {1: float("inf"), 2: float("inf")}
+    best = {1: (float("inf"), 0.0), 2: (float("inf"), 0.0)}
     for _ in range(a.reps):
         for t in (1, 2):
             best[t] = min(best[t], run_once(a.exe, inp, out, t, order))
     os.remove(out)
-    print(json.dumps({"kind": "cli_fit", "n": a.n, "d": d, "K": order, "t1": best[1],
-                      "t2": best[2], "speedup": best[1] / best[2]}))
+    print(json.dumps({"kind": "cli_fit", "n": a.n, "d": d, "K": order, "t1": best[1][0],
+                      "t2": best[2][0], "speedup": best[1][0] / best[2][0],
+                      "cpu1": best[1][1], "cpu2": best[2][1], "load": load}))
 
 
 if __name__ == "__main__":
