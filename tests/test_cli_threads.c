@@ -112,6 +112,29 @@ static void test_npy_same_bytes(void **state)
     assert_false(tc_temp_left());
 }
 
+/* The steps and frames of other options: the blocks' bytes are the whole
+ * path's. */
+static void test_options_same_bytes(void **state)
+{
+    (void)state;
+    size_t n = N_NPY, d = 3;
+    double *pts = tc_walk(n, d);
+    const char *in = tc_write_npy("walk.npy", "<f8", 1, n, d, pts);
+    const char *opts[] = {"--param=uniform", "--param=centripetal", "--frame=axes", "--order=3"};
+    for (int k = 0; k < 4; k++) {
+        const char *a = tc_path("opt_blocks.npy"), *b = tc_path("opt_whole.npy");
+        tc_result r;
+        TC_RUN(&r, "fit", "--order", "2", opts[k], "--threads", "2", "-o", a, in);
+        assert_int_equal(r.status, 0);
+        tc_free(&r);
+        TC_RUN(&r, "fit", "--order", "2", opts[k], "--engine", "serial", "-o", b, in);
+        assert_int_equal(r.status, 0);
+        tc_free(&r);
+        expect_same_file(a, b);
+    }
+    free(pts);
+}
+
 /* CSV in, CSV out: the same text with every team, the whole path's and
  * the stream's, and the library's values once read back. */
 static void test_csv_same_bytes(void **state)
