@@ -325,7 +325,7 @@ int main(void)
         cmocka_unit_test(test_npy_same_bytes),  cmocka_unit_test(test_csv_same_bytes),
         cmocka_unit_test(test_blocks_taken),    cmocka_unit_test(test_late_failure),
         cmocka_unit_test(test_replace),         cmocka_unit_test(test_write_limit),
-        cmocka_unit_test(test_first_bad_value),
+        cmocka_unit_test(test_first_bad_value), cmocka_unit_test(test_options_same_bytes),
     };
     return cmocka_run_group_tests(tests, tc_setup, tc_teardown);
 }
