@@ -5,8 +5,11 @@
  * so a failure (or an interrupt) never leaves a half-written OUT. Rows of
  * numbers are formatted (cli_fmt17) on several threads and written in
  * order. readlink, fchmod and fstatvfs are POSIX.1-2008 (the build's
- * _POSIX_C_SOURCE).
+ * _POSIX_C_SOURCE); sync_file_range (cli_out_writeback) is Linux's.
  */
+#if defined(__linux__) && !defined(_GNU_SOURCE)
+#define _GNU_SOURCE /* sync_file_range */ /* NOLINT(bugprone-reserved-identifier) */
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
@@ -35,8 +38,19 @@ struct cli_out {
     char *tmp;  /* the temporary file being written */
     char *buf;
     size_t len;
-    int err;    /* errno of the first write failure */
-    int direct; /* path is a device or a pipe: written in place */
+    int err;         /* errno of the first write failure */
+    int direct;      /* path is a device or a pipe: written in place */
+    uint64_t pos;    /* bytes written to fd by raw_write */
+    uint64_t kicked; /* bytes whose writeback cli_out_writeback started */
+    /* The syncer (cli_out_sync_begin): a thread that makes the bytes
+     * written so far durable while the program goes on. */
+    int syncing;
+    pthread_t syncer;
+    pthread_mutex_t smu;
+    pthread_cond_t scv;
+    uint64_t sync_want; /* bytes written: what the syncer may make durable */
+    int sync_quit;
+    int sync_err; /* errno of a failed fdatasync, for the commit */
 };
 
 /* The temporary file to remove if a signal ends the program. */
@@ -155,6 +169,7 @@ static void raw_write(cli_out *o, const char *s, size_t n)
         }
         s += k;
         n -= (size_t)k;
+        o->pos += (uint64_t)k;
     }
 }
 
@@ -180,6 +195,141 @@ static void put(cli_out *o, const char *s, size_t n)
 void cli_out_write(cli_out *o, const void *p, size_t n)
 {
     put(o, p, n);
+}
+
+void cli_out_write_now(cli_out *o, const void *p, size_t n)
+{
+    flush(o);
+    raw_write(o, p, n);
+}
+
+/* The syncer: at every SYNC_STEP bytes written, starts their writeback
+ * and waits for them with fdatasync (the device's cache flush included),
+ * so that the commit's fsync finds only the last bytes to wait for. It
+ * waits on the device, with almost no CPU. */
+#define SYNC_STEP ((uint64_t)8 << 20)
+
+static void *syncer_main(void *arg)
+{
+    cli_out *o = arg;
+    uint64_t done = 0;
+    pthread_mutex_lock(&o->smu);
+    for (;;) {
+        while (!o->sync_quit && o->sync_want < done + SYNC_STEP)
+            pthread_cond_wait(&o->scv, &o->smu);
+        if (o->sync_quit)
+            break;
+        uint64_t want = o->sync_want;
+        pthread_mutex_unlock(&o->smu);
+#if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
+        /* The whole file (bytes may arrive out of order: cli_out_pwrite). */
+        (void)sync_file_range(o->fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+#endif
+        int r = fdatasync(o->fd), e = errno;
+        pthread_mutex_lock(&o->smu);
+        /* A write error is seen once per file: kept for the commit. */
+        if (r != 0 && e != EINVAL && e != EROFS && !o->sync_err)
+            o->sync_err = e;
+        done = want;
+    }
+    pthread_mutex_unlock(&o->smu);
+    return NULL;
+}
+
+void cli_out_sync_begin(cli_out *o)
+{
+    if (!cli_out_seekable(o) || o->syncing)
+        return;
+    pthread_mutex_init(&o->smu, NULL);
+    pthread_cond_init(&o->scv, NULL);
+    o->sync_want = o->pos;
+    o->sync_quit = 0;
+    if (pthread_create(&o->syncer, NULL, syncer_main, o) == 0) {
+        o->syncing = 1;
+        return;
+    }
+    pthread_cond_destroy(&o->scv);
+    pthread_mutex_destroy(&o->smu);
+}
+
+void cli_out_sync_end(cli_out *o)
+{
+    if (!o || !o->syncing)
+        return;
+    pthread_mutex_lock(&o->smu);
+    o->sync_quit = 1;
+    pthread_cond_signal(&o->scv);
+    pthread_mutex_unlock(&o->smu);
+    pthread_join(o->syncer, NULL);
+    pthread_cond_destroy(&o->scv);
+    pthread_mutex_destroy(&o->smu);
+    o->syncing = 0;
+    if (o->sync_err && !o->err)
+        o->err = o->sync_err;
+}
+
+int cli_out_pwrite(cli_out *o, const void *p, size_t n, uint64_t off)
+{
+    const char *s = p;
+    size_t left = n;
+    while (left > 0) {
+        ssize_t k = pwrite(o->fd, s, left, (off_t)off);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k < 0)
+            return errno;
+        s += k;
+        off += (uint64_t)k;
+        left -= (size_t)k;
+    }
+    if (o->syncing) {
+        pthread_mutex_lock(&o->smu);
+        o->sync_want += n;
+        pthread_cond_signal(&o->scv);
+        pthread_mutex_unlock(&o->smu);
+    }
+    return 0;
+}
+
+void cli_out_fail(cli_out *o, int err)
+{
+    if (!o->err)
+        o->err = err;
+}
+
+void cli_out_writeback(cli_out *o)
+{
+    if (o->syncing) {
+        pthread_mutex_lock(&o->smu);
+        o->sync_want = o->pos;
+        pthread_cond_signal(&o->scv);
+        pthread_mutex_unlock(&o->smu);
+        return;
+    }
+    if (!cli_out_seekable(o) || o->err || o->pos <= o->kicked)
+        return;
+#if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
+    /* Starts the writeback without waiting for it; the commit's fsync
+     * still waits for all of it. A failure here changes nothing. */
+    (void)sync_file_range(o->fd, (off_t)o->kicked, (off_t)(o->pos - o->kicked),
+                          SYNC_FILE_RANGE_WRITE);
+#endif
+    o->kicked = o->pos;
+}
+
+int cli_out_rewind(cli_out *o)
+{
+    cli_out_sync_end(o);
+    if (!cli_out_seekable(o) || o->err)
+        return CLI_INTERNAL;
+    o->len = 0;
+    if (ftruncate(o->fd, 0) != 0 || lseek(o->fd, 0, SEEK_SET) != 0) {
+        o->err = errno;
+        return CLI_INTERNAL;
+    }
+    o->pos = 0;
+    o->kicked = 0;
+    return CLI_OK;
 }
 
 void cli_out_str(cli_out *o, const char *s)
@@ -446,6 +596,9 @@ int cli_out_commit(cli_out *o)
     int rc = CLI_OK;
     if (!o->err && o->tmp)
         o->err = sync_file(o);
+    /* The syncer's last fdatasync ran alongside the fsync; its error, if
+     * any, is the commit's too (an error is reported once per file). */
+    cli_out_sync_end(o);
     if (o->err) {
         cli_error("write error on '%s': %s", name, strerror(o->err));
         rc = CLI_INTERNAL;
@@ -473,6 +626,7 @@ void cli_out_abort(cli_out *o)
 {
     if (!o)
         return;
+    cli_out_sync_end(o);
     if (o->fd >= 0 && o->fd != STDOUT_FILENO)
         close(o->fd);
     if (o->tmp) {
