@@ -3,12 +3,14 @@
  * The fast path of the batched window solver (included by
  * window_batch_impl.h, after solve_lanes): the scalar solver's bits on
  * every lane it can decide, and a doubt mask for the others, which the
- * caller solves with solve_lanes (exact on every lane). docs/method.md
- * section 4 has the mathematics; the argument in short:
+ * caller solves with l1s_window_b3 or solve_lanes (both exact on every
+ * lane). docs/method.md section 4 has the mathematics; the argument in
+ * short:
  *
  * - Mirroring. A window with h2 > h3 is negated (every operation of the
  *   solver is odd, so the negated window's answer is the negated answer
- *   to the bit, except for a zero answer, which is doubted). Then
+ *   to the bit, except for the sign of a zero answer: see the end of
+ *   solve_fast). Then
  *   h2 < h3, m = (h2 + h3) / 2 lies between them, and on [h2, h3] side a's
  *   phi' is >= 0 and side b's <= 0. So F'(h2-) <= 0 <= F'(h3+): the walk
  *   to the right stops at h3 at the latest, the walk to the left at h2.
@@ -17,14 +19,18 @@
  *   side b's up to h3: at most eight candidates. A lane with fewer fills
  *   the free slots with copies of one of its candidates (a copy changes no
  *   minimum).
+ * - One walk. A lane walking left is solved as its reversed negated
+ *   window (-h4, -h3, -h2, -h1), whose sides are the original ones swapped
+ *   and negated to the bit, so every lane walks right over seven
+ *   candidates (the walk right never stops at side a's kink).
  * - Decisions without division. At a candidate x, F'(x+-) is a constant
  *   of x's own side (exact) plus the other side's phi'(x): a constant of
  *   its regime (then the sum's sign is exact), or rational,
  *   s (5/3 - 2/3 (delta / y)^2) with y = x - y0 rounded as the scalar
  *   rounds it. The scalar's sign of own + that is the sign of
  *   G = (own + s 5/3) y^2 - s 2/3 delta^2 whenever |G| exceeds a margin of
- *   2^-46 (4 y^2 + delta^2) (the scalar's rounding and ours stay far
- *   below it); inside the margin the lane is doubted.
+ *   2^-46 (4 y^2 + delta^2) + 2^-1020 (the scalar's rounding and ours stay
+ *   far below it); inside the margin the lane is doubted.
  * - Exact ends. Each regime boundary between a rational and a constant
  *   regime is assigned to the constant side (x == p picks the constant),
  *   which is the value the scalar takes there (its table's end values
@@ -34,10 +40,10 @@
  *   below 2^-40 |h|; delta = 0 is the one-kink side (5/3) |b - h|) and m
  *   not strictly between h2 and h3 are doubted, except h2 == h3 == m,
  *   whose answer is m.
- * - The walk is then a masked minimum (right) or maximum (left) over the
- *   candidates, the stopping rule and the root test the scalar's, at m the
- *   scalar's own expressions (with its two divisions), and inside the
- *   piece the scalar's closed forms on the same operands.
+ * - The walk is then a masked minimum over the candidates, the stopping
+ *   rule and the root test the scalar's, at m the scalar's own expressions
+ *   (with its two divisions), and inside the piece the scalar's closed
+ *   forms on the same operands.
  */
 
 #define WF_MARGIN 0x1p-46
