@@ -29,29 +29,6 @@
 #include <sys/mman.h>
 #endif
 
-#if defined(__SANITIZE_THREAD__)
-#define L1S_CURVE_TSAN 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define L1S_CURVE_TSAN 1
-#endif
-#endif
-
-#ifdef L1S_CURVE_TSAN
-static atomic_uint curve_gomp_sync;
-void l1s_curve_sync_release(void)
-{
-    atomic_fetch_add_explicit(&curve_gomp_sync, 1, memory_order_release);
-}
-void l1s_curve_sync_acquire(void)
-{
-    (void)atomic_load_explicit(&curve_gomp_sync, memory_order_acquire);
-}
-#else
-void l1s_curve_sync_release(void) {}
-void l1s_curve_sync_acquire(void) {}
-#endif
-
 int l1s_curve_team(size_t count)
 {
     if (count < L1S_CURVE_PAR_MIN)
@@ -308,10 +285,10 @@ static l1s_status build(l1s_curve **out, l1s_curve *cv, const double *src_u,
     atomic_int bad;
     atomic_init(&bad, 0);
     int team = l1s_curve_team(nseg * cv->d);
-    l1s_curve_sync_release();
+    l1s_gomp_sync_release();
 #pragma omp parallel num_threads(team) if (team > 1)
     {
-        l1s_curve_sync_acquire();
+        l1s_gomp_sync_acquire();
 #pragma omp for schedule(static) nowait
         for (size_t c = 0; c < nc; c++) {
             size_t lo = c * CHUNK, hi = lo + CHUNK < nseg ? lo + CHUNK : nseg;
@@ -328,9 +305,9 @@ static l1s_status build(l1s_curve **out, l1s_curve *cv, const double *src_u,
             size_t hi = (c + 1) * CHUNK;
             build_grid(cv, u, a, b, c * CHUNK, hi < nseg + 1 ? hi : nseg + 1);
         }
-        l1s_curve_sync_release();
+        l1s_gomp_sync_release();
     }
-    l1s_curve_sync_acquire();
+    l1s_gomp_sync_acquire();
     int f = atomic_load(&bad);
     if (f) {
         l1s_curve_free(cv);
@@ -749,10 +726,10 @@ l1s_status l1s_curve_eval(const l1s_curve *curve, size_t count, const double *t,
         atomic_size_t first;
         atomic_init(&first, SIZE_MAX);
         size_t nc = chunks_of(count);
-        l1s_curve_sync_release();
+        l1s_gomp_sync_release();
 #pragma omp parallel num_threads(team)
         {
-            l1s_curve_sync_acquire();
+            l1s_gomp_sync_acquire();
 #pragma omp for schedule(dynamic, 4) nowait
             for (size_t c = 0; c < nc; c++) {
                 size_t lo = c * CHUNK, hi = lo + CHUNK < count ? lo + CHUNK : count;
@@ -760,9 +737,9 @@ l1s_status l1s_curve_eval(const l1s_curve *curve, size_t count, const double *t,
                 if (f)
                     note_bad(&first, f - 1);
             }
-            l1s_curve_sync_release();
+            l1s_gomp_sync_release();
         }
-        l1s_curve_sync_acquire();
+        l1s_gomp_sync_acquire();
         size_t k = atomic_load(&first);
         fail = k == SIZE_MAX ? 0 : k + 1;
     }
@@ -879,10 +856,10 @@ l1s_status l1s_curve_curvature(const l1s_curve *curve, size_t count, const doubl
     atomic_int nomem; /* shared, not a reduction (see l1s_curve_from_derivs) */
     atomic_init(&nomem, 0);
     size_t nc = chunks_of(count);
-    l1s_curve_sync_release();
+    l1s_gomp_sync_release();
 #pragma omp parallel num_threads(team) if (team > 1)
     {
-        l1s_curve_sync_acquire();
+        l1s_gomp_sync_acquire();
         double local[3 * 8];
         int local_ex[3 * 8];
         double *buf = d > 8 ? malloc(3 * d * sizeof(double)) : local;
@@ -902,9 +879,9 @@ l1s_status l1s_curve_curvature(const l1s_curve *curve, size_t count, const doubl
             free(buf);
         if (ex != local_ex)
             free(ex);
-        l1s_curve_sync_release();
+        l1s_gomp_sync_release();
     }
-    l1s_curve_sync_acquire();
+    l1s_gomp_sync_acquire();
     if (atomic_load(&nomem))
         return L1S_ERR_NOMEM;
     size_t k = atomic_load(&first);

@@ -60,12 +60,6 @@ void *l1s_curve_alloc(size_t bytes);
  * no more than can be started (threads.h). */
 int l1s_curve_team(size_t count);
 
-/* libgomp is not instrumented, so TSan cannot see the implicit barrier at
- * the end of a parallel region. A release by every worker at its end and
- * an acquire after the region restate it (no-ops outside TSan). */
-void l1s_curve_sync_release(void);
-void l1s_curve_sync_acquire(void);
-
 /* Maps t into [start, end] (closed: [start, end), modulo the period).
  * Returns 0 if t is outside an open curve's domain or not finite. */
 int l1s_curve_map_param(const l1s_curve *cv, double t, double *x);

@@ -41,6 +41,7 @@
 #include <string.h>
 
 #include "curve_internal.h"
+#include "threads.h"
 
 /* Gauss-Kronrod (7, 15) on [-1, 1]: Kronrod nodes (xgk[1], [3], [5] and 0
  * are the Gauss nodes) and weights, from QUADPACK's qk15. */
@@ -652,10 +653,10 @@ static int each_chunk(const l1s_curve *cv, size_t nc, int team, chunk_fn body, v
 {
     atomic_int nomem; /* shared, not a reduction (see l1s_curve_from_derivs) */
     atomic_init(&nomem, 0);
-    l1s_curve_sync_release();
+    l1s_gomp_sync_release();
 #pragma omp parallel num_threads(team) if (team > 1)
     {
-        l1s_curve_sync_acquire();
+        l1s_gomp_sync_acquire();
         double local[3 * L1S_HERMITE_MAX_ROW];
         double *scratch = geom_scratch(cv, local, sizeof local / sizeof local[0]);
         if (!scratch)
@@ -666,9 +667,9 @@ static int each_chunk(const l1s_curve *cv, size_t nc, int team, chunk_fn body, v
                 body(ctx, c, scratch);
         if (scratch != local)
             free(scratch);
-        l1s_curve_sync_release();
+        l1s_gomp_sync_release();
     }
-    l1s_curve_sync_acquire();
+    l1s_gomp_sync_acquire();
     return atomic_load(&nomem) ? -1 : 0;
 }
 

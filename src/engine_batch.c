@@ -21,42 +21,15 @@
 #include "engine.h"
 #include "threads.h"
 
-#if defined(__SANITIZE_THREAD__)
-#define L1S_TSAN 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define L1S_TSAN 1
-#endif
-#endif
-
-#ifdef L1S_TSAN
-#include <stdatomic.h>
-/* libgomp is not instrumented, so TSan cannot see its barriers. These
- * atomics restate each barrier (release before, acquire after) so that the
- * TSan build still checks every access of the engine itself. */
-static atomic_uint gomp_sync;
-static void sync_release(void)
-{
-    atomic_fetch_add_explicit(&gomp_sync, 1, memory_order_release);
-}
-static void sync_acquire(void)
-{
-    (void)atomic_load_explicit(&gomp_sync, memory_order_acquire);
-}
-#else
-#define sync_release() ((void)0)
-#define sync_acquire() ((void)0)
-#endif
-
 static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, double *deriv,
                                  int team, size_t chunk, double *work, size_t wsize,
                                  l1s_side_task *side)
 {
     size_t n = s->n, block = n * s->d, nc = l1s_chunk_count(n, chunk);
-    sync_release();
+    l1s_gomp_sync_release();
 #pragma omp parallel num_threads(team) if (team > 1)
     {
-        sync_acquire();
+        l1s_gomp_sync_acquire();
         double *w = work + (size_t)omp_get_thread_num() * wsize;
         /* The side task on one thread; the others take chunks meanwhile
          * (dynamic schedule: its thread joins in when done). */
@@ -77,12 +50,12 @@ static l1s_status stage_by_stage(const l1s_seq *s, int order, const double *p, d
                 l1s_order_step(s, in, out, c * chunk, l1s_chunk_end(n, chunk, c), w);
             }
             /* Order j + 1 reads rows of order j from every chunk. */
-            sync_release();
+            l1s_gomp_sync_release();
 #pragma omp barrier
-            sync_acquire();
+            l1s_gomp_sync_acquire();
         }
     }
-    sync_acquire();
+    l1s_gomp_sync_acquire();
     return L1S_OK;
 }
 

@@ -210,8 +210,9 @@ static size_t param_chunk(size_t c, void *ctx)
     /* Each t = u[i] - u[i-1] (i >= 1) is positive and finite where the
      * rows are finite and increasing (no step of increasing doubles rounds
      * to 0); t <= 0 sets the sign bit of t's bits (t < 0, -0) or of the
-     * bits minus 1 (+0), a non-finite t that of its exponent plus 2^52. A flag from an overflowing
-     * step of finite rows only sends the chunk to the row-by-row walk. */
+     * bits minus 1 (+0), a non-finite t that of its exponent plus 2^52.
+     * A flag from an overflowing step of finite rows only sends the chunk
+     * to the row-by-row walk. */
     uint64_t acc = lo == 0 ? (scan_bits(u[0]) & SCAN_EXP) + SCAN_ULP : 0;
     for (size_t i = lo > 0 ? lo : 1; i < hi; i++) {
         uint64_t t = scan_bits(u[i] - u[i - 1]);

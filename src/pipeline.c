@@ -28,39 +28,16 @@
 #include "threads.h"
 #include "topology.h"
 
-#if defined(__SANITIZE_THREAD__)
-#define L1S_TSAN 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define L1S_TSAN 1
-#endif
-#endif
-
 #ifdef L1S_TSAN
-#include <stdatomic.h>
-/* libgomp is not instrumented, so TSan cannot see the start and end of a
- * region: these atomics restate them (release before, acquire after), in
- * this file so that the compiler keeps the region's captured values
- * before the release (as engine_batch.c). */
-static atomic_uint gomp_sync;
-static void sync_release(void)
-{
-    atomic_fetch_add_explicit(&gomp_sync, 1, memory_order_release);
-}
-static void sync_acquire(void)
-{
-    (void)atomic_load_explicit(&gomp_sync, memory_order_acquire);
-}
 /* The region's captured values (q, side, team) go into libgomp's argument
- * block on this thread's stack after the release, inside the parallel
- * construct, and a pooled thread reads them before its acquire: a race only
- * in TSan's view (libgomp's own wake-up orders them), so pool_run_team's
- * own accesses, those two pointers, are not instrumented; everything the
- * workers touch through them is (work_loop, the tasks). */
+ * block on this thread's stack after the release (l1s_gomp_sync_release,
+ * threads.h), inside the parallel construct, and a pooled thread reads
+ * them before its acquire: a race only in TSan's view (libgomp's own
+ * wake-up orders them), so pool_run_team's own accesses, those two
+ * pointers, are not instrumented; everything the workers touch through
+ * them is (work_loop, the tasks). */
 #define NO_TSAN __attribute__((no_sanitize_thread))
 #else
-#define sync_release() ((void)0)
-#define sync_acquire() ((void)0)
 #define NO_TSAN
 #endif
 
@@ -337,17 +314,17 @@ static l1s_status pool_run_pthreads(pool *q, size_t team, l1s_side_task *side)
  * thread worker 0, which runs side (or NULL) first. */
 NO_TSAN static l1s_status pool_run_team(pool *q, size_t team, l1s_side_task *side)
 {
-    sync_release();
+    l1s_gomp_sync_release();
 #pragma omp parallel num_threads((int)team) if (team > 1)
     {
-        sync_acquire();
+        l1s_gomp_sync_acquire();
         int w = omp_get_thread_num();
         if (w == 0)
             run_side(side);
         work_loop(q, w);
-        sync_release();
+        l1s_gomp_sync_release();
     }
-    sync_acquire();
+    l1s_gomp_sync_acquire();
     return pool_end(q);
 }
 

@@ -11,6 +11,22 @@
 #include <pthread.h>
 #include <stdlib.h>
 
+#ifdef L1S_TSAN
+#include <stdatomic.h>
+static atomic_uint gomp_sync;
+void l1s_gomp_sync_release(void)
+{
+    atomic_fetch_add_explicit(&gomp_sync, 1, memory_order_release);
+}
+void l1s_gomp_sync_acquire(void)
+{
+    (void)atomic_load_explicit(&gomp_sync, memory_order_acquire);
+}
+#else
+void l1s_gomp_sync_release(void) {}
+void l1s_gomp_sync_acquire(void) {}
+#endif
+
 typedef struct probe {
     pthread_mutex_t mu;
     pthread_cond_t cv;

@@ -589,31 +589,39 @@ enum { FRAME_G = 4, FRAME_CHUNK = 32 };
 
 #define FRAME_DIM 2
 #define FRAME_STEP frame_step_2
+#define FRAME_OUT frame_out_2
 #define FRAME_LANES frame_lanes_2
 #include "window_frame_impl.h"
 #undef FRAME_DIM
 #undef FRAME_STEP
+#undef FRAME_OUT
 #undef FRAME_LANES
 #define FRAME_DIM 3
 #define FRAME_STEP frame_step_3
+#define FRAME_OUT frame_out_3
 #define FRAME_LANES frame_lanes_3
 #include "window_frame_impl.h"
 #undef FRAME_DIM
 #undef FRAME_STEP
+#undef FRAME_OUT
 #undef FRAME_LANES
 #define FRAME_DIM 4
 #define FRAME_STEP frame_step_4
+#define FRAME_OUT frame_out_4
 #define FRAME_LANES frame_lanes_4
 #include "window_frame_impl.h"
 #undef FRAME_DIM
 #undef FRAME_STEP
+#undef FRAME_OUT
 #undef FRAME_LANES
 #define FRAME_DIM L1S_FRAME_BATCH_DMAX
 #define FRAME_STEP frame_step_n
+#define FRAME_OUT frame_out_n
 #define FRAME_LANES frame_lanes_n
 #include "window_frame_impl.h"
 #undef FRAME_DIM
 #undef FRAME_STEP
+#undef FRAME_OUT
 #undef FRAME_LANES
 
 /* One function per d (each compiled on its own: in one function the four

@@ -152,20 +152,14 @@ static inline __attribute__((always_inline)) void wf_step(wf_walk *w, vd x, vd o
     w->best = wf_min(w->best, sel(stops, x, splat(INFINITY)));
 }
 
-/* The scalar's phi' at m (not a kink of either side): its regime's
- * constant, or its rational expression with the division. */
-static inline vd wf_at_m_a(const wf_side *s, vd m)
+/* The scalar's phi' at m (not a kink of either side): the regime wf_val
+ * finds there, its constant, or its rational expression with the scalar's
+ * division (k1 = +-5/3 gives the sign). */
+static inline vd wf_at_m(const wf_side *s, wf_val v, vd m)
 {
     vd t = s->delta / (m - s->y0);
-    vd v = WB_FIVE3 - WB_TWO3 * (t * t);
-    return sel(le(m, s->q1), s->c1, sel(lt(m, s->q2), -v, sel(le(m, s->q3), s->c3, v)));
-}
-
-static inline vd wf_at_m_b(const wf_side *s, vd m)
-{
-    vd t = s->delta / (m - s->y0);
-    vd v = WB_FIVE3 - WB_TWO3 * (t * t);
-    return sel(lt(m, s->q1), -v, sel(le(m, s->q2), s->c1, sel(lt(m, s->q3), v, s->c3)));
+    vd r = WB_FIVE3 - WB_TWO3 * (t * t);
+    return sel(v.rat, sel(lt(v.k1, splat(0.0)), -r, r), v.k1);
 }
 
 static inline void wf_side_common(wf_side *s, vd h, vd delta)
@@ -223,7 +217,7 @@ static inline __attribute__((always_inline)) vd solve_fast(vd g1, vd g2, vd g3, 
     B.c3 = sel(zerb, -five3, sel(negb, -ch, zero));
 
     /* F' at m: right, left, or m itself. */
-    vd fmv = wf_at_m_a(&A, m) + wf_at_m_b(&B, m);
+    vd fmv = wf_at_m(&A, wf_val_a(&A, m), m) + wf_at_m(&B, wf_val_b(&B, m), m);
     wb_mask go_r = lt(fmv, zero), go_m = eq(fmv, zero);
 
     /* Every lane walks right: a lane walking left (sg = -0.0) is solved as

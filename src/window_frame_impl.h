@@ -4,10 +4,12 @@
  * FRAME_DIM coordinates: included once per array size, so that the arrays
  * of d = 2, 3 and 4 are exactly d wide (the compiler keeps them in
  * registers; arrays wider than the loops that use them stay in memory).
- * The includer defines FRAME_DIM, FRAME_STEP and FRAME_LANES (the names).
+ * The includer defines FRAME_DIM, FRAME_STEP, FRAME_OUT and FRAME_LANES
+ * (the names).
  */
 #ifndef FRAME_DIM
-#error "define FRAME_DIM, FRAME_STEP and FRAME_LANES before including window_frame_impl.h"
+#error                                                                                             \
+    "define FRAME_DIM, FRAME_STEP, FRAME_OUT and FRAME_LANES before including window_frame_impl.h"
 #endif
 
 /* Step i of the Gram-Schmidt (vector i) for each group, given the slots
@@ -87,6 +89,34 @@ FRAME_STEP(size_t i, size_t d, size_t filled, vd (*wv)[4][FRAME_DIM], vd (*e)[4]
     }
     *dense &= all;
     return filled < kmax ? filled + 1 : filled;
+}
+
+/* Frame vector f of one group of windows w.. (lanes of them): its
+ * coordinates into E and the window's slopes along it into hs
+ * (frame_slopes: z[j] = q[j] . e, z[2] = +0, h[j] = (z[j+1] - z[j]) /
+ * du[j]); a slot no lane holds (f >= filled) gets slopes 0. */
+static inline __attribute__((always_inline)) void FRAME_OUT(size_t d, vd (*q)[FRAME_DIM],
+                                                            const vd *ef, const vd *duv, int held,
+                                                            size_t f, double *E, double *hs,
+                                                            size_t stride, size_t w, size_t lanes)
+{
+    vd h[4];
+    if (held) {
+        vd z[5];
+        z[2] = splat(0.0);
+        for (int j = 0; j < 5; j++)
+            if (j != 2)
+                z[j] = dot_lanes(q[j], ef, d);
+        for (int j = 0; j < 4; j++)
+            h[j] = (z[j + 1] - z[j]) / duv[j];
+        for (size_t c = 0; c < d; c++)
+            store_lanes(E + (f * d + c) * stride + w, ef[c], lanes);
+    } else {
+        for (int j = 0; j < 4; j++)
+            h[j] = splat(0.0);
+    }
+    for (int j = 0; j < 4; j++)
+        store_lanes(hs + (f * 4 + (size_t)j) * stride + w, h[j], lanes);
 }
 
 static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t d, const double *X,
@@ -196,23 +226,9 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
 #pragma GCC unroll 8
                     for (int g = 0; g < G; g++) {
                         size_t w = c0 + w0[g];
-                        vd h[4];
-                        if (f < filled) {
-                            vd z[5];
-                            z[2] = splat(0.0);
-                            for (int j = 0; j < 5; j++)
-                                if (j != 2)
-                                    z[j] = dot_lanes(q[g][j], e[g][f], d);
-                            for (int j = 0; j < 4; j++)
-                                h[j] = (z[j + 1] - z[j]) / load(du + w + (size_t)j);
-                            for (size_t c = 0; c < d; c++)
-                                store_lanes(E + (f * d + c) * stride + w, e[g][f][c], WB_LANES);
-                        } else {
-                            for (int j = 0; j < 4; j++)
-                                h[j] = splat(0.0);
-                        }
-                        for (int j = 0; j < 4; j++)
-                            store_lanes(hs + (f * 4 + (size_t)j) * stride + w, h[j], WB_LANES);
+                        const vd duv[4] = {load(du + w), load(du + w + 1), load(du + w + 2),
+                                           load(du + w + 3)};
+                        FRAME_OUT(d, q[g], e[g][f], duv, f < filled, f, E, hs, stride, w, WB_LANES);
                     }
 #pragma GCC unroll 8
                 for (int g = 0; g < G; g++) {
@@ -229,25 +245,8 @@ static inline __attribute__((always_inline)) void FRAME_LANES(size_t nw, size_t 
                 vd duv[4];
                 for (int j = 0; j < 4; j++)
                     duv[j] = load_lanes(du + w + (size_t)j, lanes[g], 1.0);
-                for (size_t f = 0; f < kmax; f++) {
-                    vd h[4];
-                    if (f < filled) {
-                        vd z[5];
-                        z[2] = splat(0.0);
-                        for (int j = 0; j < 5; j++)
-                            if (j != 2)
-                                z[j] = dot_lanes(q[g][j], e[g][f], d);
-                        for (int j = 0; j < 4; j++)
-                            h[j] = (z[j + 1] - z[j]) / duv[j]; /* frame_slopes */
-                        for (size_t c = 0; c < d; c++)
-                            store_lanes(E + (f * d + c) * stride + w, e[g][f][c], lanes[g]);
-                    } else {
-                        for (int j = 0; j < 4; j++)
-                            h[j] = splat(0.0);
-                    }
-                    for (int j = 0; j < 4; j++)
-                        store_lanes(hs + (f * 4 + (size_t)j) * stride + w, h[j], lanes[g]);
-                }
+                for (size_t f = 0; f < kmax; f++)
+                    FRAME_OUT(d, q[g], e[g][f], duv, f < filled, f, E, hs, stride, w, lanes[g]);
                 vd nbv = sel(ok[g], k[g], splat(-1.0));
                 for (size_t l = 0; l < lanes[g]; l++)
                     nb[w + l] = (int)nbv[l];
